@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(mpseq VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(MPSEQ_BUILD_TESTS "Build the test suites" ON)
+option(MPSEQ_BUILD_BENCH "Build the benchmarks" ON)
+option(MPSEQ_BUILD_SERVER "Build the mpseq binary" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Every dependency comes from Debian's packages.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+
+enable_testing()
+
+include(cmake/mpseq_helpers.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(api)
+if(MPSEQ_BUILD_SERVER)
+  find_package(CLI11 REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(prometheus-cpp REQUIRED)
+  find_package(SQLite3 REQUIRED)
+  find_package(OpenSSL REQUIRED)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  add_subdirectory(server)
+endif()
+if(MPSEQ_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MPSEQ_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

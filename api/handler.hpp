@@ -1,0 +1,47 @@
+#pragma once
+// The transport-independent shape of an operation: the CLI and the HTTP server both turn their
+// input into a Request, call one handler, and write out the Response unchanged.
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "engine/grammar/grammar.hpp"
+#include "engine/primitives/library.hpp"
+
+namespace mpseq::api {
+
+struct Request {
+  std::string body;
+  std::string content_type = "application/json";
+  std::string accept = "application/json";
+  std::map<std::string, std::string> params;  // path parameters: id, name
+  std::map<std::string, std::string> query;
+  std::string request_id;
+};
+
+struct Response {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+// Resolves stored grammars and libraries by id or name. The server backs it with the store;
+// the CLI has none (requests then carry their resources inline).
+class Catalog {
+ public:
+  virtual ~Catalog() = default;
+  virtual std::shared_ptr<const grammar::Grammar> grammar(std::string_view id_or_name) const = 0;
+  virtual std::shared_ptr<const primitives::Library> library(std::string_view id_or_name) const = 0;
+};
+
+struct Context {
+  const Catalog* catalog = nullptr;            // may be null
+  const std::atomic<bool>* cancel = nullptr;   // set by the transport when the client is gone
+};
+
+}  // namespace mpseq::api

@@ -1,0 +1,6 @@
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_srcs)
+  add_executable(mpseq_bench ${bench_srcs})
+  target_link_libraries(mpseq_bench PRIVATE mpseq_api benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(mpseq_bench PRIVATE MPSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,25 @@
+#pragma once
+// A point in a library's state space that may give only some dimensions (a stone position has
+// no gripper value). Dimensions are indices into the library's `dims`, strictly increasing.
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mpseq::primitives {
+
+struct Point {
+  std::vector<int> dims;          // which dimensions are given, ascending
+  Eigen::VectorXd values;         // one value per given dimension
+  std::optional<double> noise;    // the point's own observation variance, if any
+
+  std::size_t size() const { return dims.size(); }
+};
+
+// A Gaussian over the full state (all dimensions).
+struct Gaussian {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd cov;
+};
+
+}  // namespace mpseq::primitives

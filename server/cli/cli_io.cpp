@@ -1,0 +1,57 @@
+#include "server/cli/cli_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace mpseq::cli {
+
+Expected<std::string> read_input_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return Error::at(path, "no such file");
+  if (std::filesystem::is_directory(status)) return Error::at(path, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error::at(path, "cannot be read");
+  std::string data;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    data.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (data.size() > kMaxFileBytes)
+      return Error{ErrorCode::limit_exceeded, path + ": larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes",
+                   {Problem{path, "file too large"}}};
+  }
+  return data;
+}
+
+int emit(const api::Response& response) {
+  if (response.status >= 200 && response.status < 300) {
+    std::cout << response.body << '\n';
+    return 0;
+  }
+  try {
+    const auto problem = nlohmann::json::parse(response.body);
+    std::cerr << "error: " << problem.value("detail", problem.value("title", std::string("failed"))) << '\n';
+    if (problem.contains("errors"))
+      for (const auto& e : problem["errors"]) {
+        const std::string where = e.value("pointer", std::string());
+        std::cerr << "  " << (where.empty() ? "" : where + ": ") << e.value("message", std::string()) << '\n';
+      }
+  } catch (const std::exception&) {
+    std::cerr << "error: " << response.body << '\n';
+  }
+  std::cout << response.body << '\n';
+  return 1;
+}
+
+int emit_error(const Error& error) {
+  std::cerr << "error: " << error.message << '\n';
+  for (const auto& p : error.problems)
+    if (p.message != error.message) std::cerr << "  " << (p.where.empty() ? "" : p.where + ": ") << p.message << '\n';
+  return 1;
+}
+
+}  // namespace mpseq::cli

@@ -1,0 +1,28 @@
+include(GoogleTest)
+
+# Shared fixtures for every suite.
+file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+if(support_srcs)
+  add_library(mpseq_test_support STATIC ${support_srcs})
+  target_link_libraries(mpseq_test_support PUBLIC mpseq_engine GTest::gtest)
+else()
+  add_library(mpseq_test_support INTERFACE)
+  target_link_libraries(mpseq_test_support INTERFACE mpseq_engine GTest::gtest)
+endif()
+target_include_directories(mpseq_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mpseq_test_support INTERFACE MPSEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           MPSEQ_BINARY="${PROJECT_BINARY_DIR}/mpseq")
+
+mpseq_test_suite(core mpseq_core)
+mpseq_test_suite(grammar mpseq_grammar)
+mpseq_test_suite(primitives mpseq_primitives)
+mpseq_test_suite(evaluation mpseq_evaluation)
+mpseq_test_suite(tasks mpseq_tasks)
+if(MPSEQ_BUILD_SERVER)
+  mpseq_test_suite(api mpseq_api)
+  mpseq_test_suite(server mpseq_server)
+  mpseq_test_suite(e2e mpseq_server)
+  if(TARGET mpseq_e2e_tests)
+    add_dependencies(mpseq_e2e_tests mpseq)
+  endif()
+endif()
