@@ -2,6 +2,7 @@
 // The transport-independent shape of an operation: the CLI and the HTTP server both turn their
 // input into a Request, call one handler, and write out the Response unchanged.
 #include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -42,6 +43,7 @@ class Catalog {
 struct Context {
   const Catalog* catalog = nullptr;            // may be null
   const std::atomic<bool>* cancel = nullptr;   // set by the transport when the client is gone
+  std::atomic<std::uint64_t>* progress = nullptr;  // evaluations so far, for job status; may be null
 };
 
 }  // namespace mpseq::api
