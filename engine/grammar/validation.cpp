@@ -1,0 +1,270 @@
+#include "engine/grammar/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace mpseq::grammar {
+namespace {
+
+std::string number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", x);
+  return buffer;
+}
+
+std::string quoted(const std::string& s) {
+  return "'" + s + "'";
+}
+
+std::string join_quoted(const std::vector<std::string>& names, std::size_t max_shown = 5) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size() && i < max_shown; ++i) {
+    if (i) out += ", ";
+    out += quoted(names[i]);
+  }
+  if (names.size() > max_shown) out += " and " + std::to_string(names.size() - max_shown) + " more";
+  return out;
+}
+
+struct Index {
+  std::vector<std::string> lhs_order;  // nonterminals by first rule
+  std::unordered_map<std::string, std::vector<std::size_t>> rules_of;
+  std::unordered_set<std::string> used_in_rhs;
+
+  explicit Index(const GrammarSpec& spec) {
+    for (std::size_t r = 0; r < spec.rules.size(); ++r) {
+      auto [it, fresh] = rules_of.try_emplace(spec.rules[r].lhs);
+      if (fresh) lhs_order.push_back(spec.rules[r].lhs);
+      it->second.push_back(r);
+      for (const auto& s : spec.rules[r].rhs) used_in_rhs.insert(s);
+    }
+  }
+  bool has_rules(const std::string& s) const { return rules_of.count(s) != 0; }
+};
+
+bool usable_probability(double p) {
+  return std::isfinite(p) && p > 0.0;
+}
+
+// Termination probabilities q_A = Σ_r p_r Π_{B ∈ rhs(r)} q_B: the least fixed point, reached by
+// iterating from 0. Below 1 means a derivation from A runs forever with probability 1 − q_A.
+std::unordered_map<std::string, double> termination_probabilities(const GrammarSpec& spec,
+                                                                  const Index& index) {
+  std::unordered_map<std::string, double> q;
+  for (const auto& a : index.lhs_order) q[a] = 0.0;
+  std::size_t size = 1;
+  for (const auto& rule : spec.rules) size += rule.rhs.size() + 1;
+  const std::size_t iterations = std::clamp<std::size_t>(20'000'000 / size, 50, 5000);
+  for (std::size_t it = 0; it < iterations; ++it) {
+    double change = 0.0;
+    for (const auto& a : index.lhs_order) {
+      double total = 0.0;
+      for (std::size_t r : index.rules_of.at(a)) {
+        const auto& rule = spec.rules[r];
+        if (!usable_probability(rule.p)) continue;
+        double prod = rule.p;
+        for (const auto& s : rule.rhs)
+          if (auto found = q.find(s); found != q.end()) prod *= found->second;
+        total += prod;
+      }
+      total = std::min(total, 1.0);
+      change = std::max(change, std::abs(total - q[a]));
+      q[a] = total;
+    }
+    if (change < 1e-12) break;
+  }
+  return q;
+}
+
+}  // namespace
+
+std::vector<std::string> effective_start(const GrammarSpec& spec) {
+  if (!spec.start.empty()) return spec.start;
+  if (spec.rules.empty()) return {};
+  for (const auto& rule : spec.rules)
+    if (rule.lhs == "START") return {"START"};
+  return {spec.rules.front().lhs};
+}
+
+std::vector<Finding> find_problems(const GrammarSpec& spec) {
+  std::vector<Finding> out;
+  auto blocking = [&](const Location& where, std::string message) {
+    out.push_back(Finding{Problem{where, std::move(message)}, Severity::blocking});
+  };
+  auto advisory = [&](const Location& where, std::string message) {
+    out.push_back(Finding{Problem{where, std::move(message)}, Severity::advisory});
+  };
+
+  if (spec.rules.empty()) {
+    blocking("", "the grammar has no rules; it needs at least one, such as 'START -> a (1.0)'");
+    return out;
+  }
+  const Index index(spec);
+
+  // Each rule on its own.
+  std::map<std::pair<std::string, std::vector<std::string>>, std::size_t> seen;
+  for (std::size_t r = 0; r < spec.rules.size(); ++r) {
+    const auto& rule = spec.rules[r];
+    const Location& where_p = rule.where_p.empty() ? rule.where : rule.where_p;
+    if (rule.lhs.empty()) blocking(rule.where, "rule has an empty left-hand side");
+    if (rule.rhs.empty())
+      blocking(rule.where, "rule of " + quoted(rule.lhs) +
+                               " has an empty right-hand side; every rule needs at least one symbol");
+    for (const auto& s : rule.rhs)
+      if (s.empty()) blocking(rule.where, "rule of " + quoted(rule.lhs) + " has an empty symbol name");
+    if (std::isnan(rule.p))
+      blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is not a number (NaN)");
+    else if (std::isinf(rule.p))
+      blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is infinite");
+    else if (rule.p < 0.0)
+      blocking(where_p, "probability " + number(rule.p) + " of a rule of " + quoted(rule.lhs) +
+                            " is negative; probabilities lie between 0 and 1");
+    auto [it, fresh] = seen.try_emplace({rule.lhs, rule.rhs}, r);
+    if (!fresh) {
+      std::string body;
+      for (const auto& s : rule.rhs) body += " " + s;
+      const auto& first = spec.rules[it->second].where;
+      advisory(rule.where, "rule " + rule.lhs + " ->" + body + " appears twice" +
+                               (first.empty() ? std::string() : " (first at " + first + ")"));
+    }
+  }
+
+  // Each nonterminal's rules together.
+  for (const auto& a : index.lhs_order) {
+    const auto& rules = index.rules_of.at(a);
+    double sum = 0.0;
+    bool all_finite = true;
+    for (std::size_t r : rules) {
+      all_finite = all_finite && std::isfinite(spec.rules[r].p) && spec.rules[r].p >= 0.0;
+      sum += spec.rules[r].p;
+    }
+    if (all_finite && std::abs(sum - 1.0) > kProbabilityTolerance)
+      blocking(spec.rules[rules.front()].where,
+               "the probabilities of the " + std::to_string(rules.size()) + " rule" +
+                   (rules.size() == 1 ? "" : "s") + " of " + quoted(a) + " sum to " + number(sum) +
+                   ", not 1; correct them or normalise explicitly (each divided by " + number(sum) + ")");
+  }
+
+  // Start symbols.
+  const auto start = effective_start(spec);
+  {
+    std::set<std::string> listed;
+    for (const auto& s : start) {
+      if (!listed.insert(s).second)
+        advisory(spec.where_start, "start symbol " + quoted(s) + " is listed twice");
+      if (index.has_rules(s)) continue;
+      if (index.used_in_rhs.count(s))
+        blocking(spec.where_start,
+                 "start symbol " + quoted(s) + " is a terminal; a start symbol needs rules");
+      else
+        blocking(spec.where_start,
+                 "start symbol " + quoted(s) + " is not defined: no rule has it on the left");
+    }
+  }
+
+  // Terminal attributes.
+  for (const auto& [name, attributes] : spec.terminals) {
+    auto where_it = spec.terminal_where.find(name);
+    const Location where = where_it == spec.terminal_where.end() ? Location() : where_it->second;
+    if (index.has_rules(name))
+      advisory(where, quoted(name) + " has terminal attributes but is a nonterminal (it has rules)");
+    else if (!index.used_in_rhs.count(name))
+      advisory(where, "terminal " + quoted(name) + " has attributes but no rule uses it");
+    if (attributes.primitive.empty())
+      blocking(where, "terminal " + quoted(name) + " names an empty primitive");
+    for (const auto& k : attributes.keywords)
+      if (k.empty()) blocking(where, "terminal " + quoted(name) + " has an empty keyword");
+  }
+
+  // Reachability from the start symbols, over every rule.
+  {
+    std::unordered_set<std::string> reached;
+    std::vector<std::string> todo;
+    for (const auto& s : start)
+      if (index.has_rules(s) && reached.insert(s).second) todo.push_back(s);
+    while (!todo.empty()) {
+      const std::string a = todo.back();
+      todo.pop_back();
+      for (std::size_t r : index.rules_of.at(a))
+        for (const auto& s : spec.rules[r].rhs)
+          if (index.has_rules(s) && reached.insert(s).second) todo.push_back(s);
+    }
+    bool start_defined = std::any_of(start.begin(), start.end(), [&](auto& s) { return index.has_rules(s); });
+    if (start_defined)
+      for (const auto& a : index.lhs_order)
+        if (!reached.count(a))
+          advisory(spec.rules[index.rules_of.at(a).front()].where,
+                   "nonterminal " + quoted(a) + " is unreachable from the start symbol" +
+                       (start.size() == 1 ? " " : "s ") + join_quoted(start));
+  }
+
+  // Productivity: a nonterminal is productive when one of its rules (with probability > 0) has only
+  // terminals and productive nonterminals on its right. The rest derive no finite sentence.
+  std::unordered_set<std::string> productive;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& a : index.lhs_order) {
+      if (productive.count(a)) continue;
+      for (std::size_t r : index.rules_of.at(a)) {
+        const auto& rule = spec.rules[r];
+        if (!usable_probability(rule.p) || rule.rhs.empty()) continue;
+        bool ok = std::all_of(rule.rhs.begin(), rule.rhs.end(), [&](const std::string& s) {
+          return !index.has_rules(s) || productive.count(s);
+        });
+        if (ok) {
+          productive.insert(a);
+          changed = true;
+          break;
+        }
+      }
+    }
+  }
+  for (const auto& a : index.lhs_order) {
+    if (productive.count(a)) continue;
+    std::vector<std::string> culprits;
+    for (std::size_t r : index.rules_of.at(a))
+      for (const auto& s : spec.rules[r].rhs)
+        if (index.has_rules(s) && !productive.count(s) &&
+            std::find(culprits.begin(), culprits.end(), s) == culprits.end())
+          culprits.push_back(s);
+    blocking(spec.rules[index.rules_of.at(a).front()].where,
+             "nonterminal " + quoted(a) +
+                 " derives no finite sentence: every rule with probability above 0 uses " +
+                 (culprits.empty() ? std::string("no terminal-only path")
+                                   : "a nonterminal that never finishes (" + join_quoted(culprits) + ")"));
+  }
+
+  // Consistency: a productive grammar can still be improper (S -> S S (0.9) | a (0.1) ends with
+  // probability 1/9), and then sampling mostly runs into its depth bound.
+  if (productive.size() == index.lhs_order.size()) {
+    const auto q = termination_probabilities(spec, index);
+    for (const auto& s : start) {
+      auto it = q.find(s);
+      if (it != q.end() && it->second < 0.99)
+        advisory(spec.where_start.empty() ? spec.rules[index.rules_of.at(s).front()].where : spec.where_start,
+                 "a derivation from start symbol " + quoted(s) + " ends only with probability " +
+                     number(it->second) + ": recursive rules are too likely, so most samples never finish");
+    }
+  }
+  return out;
+}
+
+std::vector<Problem> validate(const GrammarSpec& spec) {
+  std::vector<Problem> out;
+  for (auto& f : find_problems(spec)) out.push_back(std::move(f.problem));
+  return out;
+}
+
+std::vector<Problem> blocking_problems(const GrammarSpec& spec) {
+  std::vector<Problem> out;
+  for (auto& f : find_problems(spec))
+    if (f.severity == Severity::blocking) out.push_back(std::move(f.problem));
+  return out;
+}
+
+}  // namespace mpseq::grammar
