@@ -22,6 +22,8 @@ struct Request {
   std::map<std::string, std::string> params;  // path parameters: id, name
   std::map<std::string, std::string> query;
   std::string request_id;
+  // Other request headers a handler may need (names lower-case), e.g. "if-none-match".
+  std::map<std::string, std::string> headers;
 };
 
 struct Response {
