@@ -1,0 +1,434 @@
+#include "api/library_json.hpp"
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <utility>
+
+#include "api/json_body.hpp"
+#include "engine/primitives/basis.hpp"
+#include "engine/primitives/covariance.hpp"
+#include "engine/primitives/promp.hpp"
+
+namespace mpseq::api {
+
+namespace {
+
+using nlohmann::json;
+constexpr std::size_t kMaxProblemsPerField = 20;  // a bad 2000 x 2000 matrix should not yield 4M messages
+
+void add(std::vector<Problem>& problems, std::string where, std::string message) {
+  problems.push_back(Problem{std::move(where), std::move(message)});
+}
+
+Error invalid_with(const std::string& what, std::vector<Problem> problems) {
+  std::string summary = what;
+  if (!problems.empty()) {
+    const auto& first = problems.front();
+    summary += ": " + (first.where.empty() ? "" : first.where + ": ") + first.message;
+    if (problems.size() > 1) summary += " (and " + std::to_string(problems.size() - 1) + " more)";
+  }
+  return Error{ErrorCode::invalid_input, std::move(summary), std::move(problems)};
+}
+
+bool read_count(const json& j, const std::string& pointer, int lo, int hi, int& out,
+                std::vector<Problem>& problems) {
+  double v = 0;
+  if (!read_number(j, pointer, v, problems)) return false;
+  if (v != std::floor(v)) {
+    add(problems, pointer, "must be an integer");
+    return false;
+  }
+  if (v < lo || v > hi) {
+    add(problems, pointer, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    return false;
+  }
+  out = static_cast<int>(v);
+  return true;
+}
+
+// The basis object {"n": .., "overlap": ..}; overlap defaults to kDefaultOverlap.
+bool read_basis(const json& j, const std::string& pointer, primitives::GaussianBasis& basis,
+                std::vector<Problem>& problems) {
+  if (!j.is_object()) {
+    add(problems, pointer, "must be an object {\"n\": .., \"overlap\": ..}");
+    return false;
+  }
+  bool ok = true;
+  if (!j.contains("n")) {
+    add(problems, pointer_append(pointer, "n"), "is required");
+    ok = false;
+  } else {
+    ok = read_count(j["n"], pointer_append(pointer, "n"), 1, primitives::kMaxBasisFunctions, basis.n,
+                    problems) &&
+         ok;
+  }
+  basis.overlap = primitives::kDefaultOverlap;
+  if (j.contains("overlap")) {
+    double o = 0;
+    if (read_number(j["overlap"], pointer_append(pointer, "overlap"), o, problems)) {
+      if (o > 0.0 && o < 1.0)
+        basis.overlap = o;
+      else {
+        add(problems, pointer_append(pointer, "overlap"), "must be in (0, 1)");
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// noise: a number for every dimension or one per dimension; finite and >= 0. Missing means 0.
+bool read_noise(const json& j, const std::string& pointer, int dims, Eigen::VectorXd& out,
+                std::vector<Problem>& problems) {
+  out = Eigen::VectorXd::Zero(dims);
+  if (j.is_number()) {
+    double v = 0;
+    if (!read_number(j, pointer, v, problems)) return false;
+    if (v < 0.0) {
+      add(problems, pointer, "must be >= 0 (a variance)");
+      return false;
+    }
+    out.setConstant(v);
+    return true;
+  }
+  if (!j.is_array()) {
+    add(problems, pointer, "must be a number or an array with one number per dimension");
+    return false;
+  }
+  if (!read_vector(j, pointer, dims, out, problems)) return false;
+  bool ok = true;
+  for (Eigen::Index i = 0; i < dims; ++i)
+    if (out[i] < 0.0) {
+      add(problems, pointer_append(pointer, static_cast<std::size_t>(i)), "must be >= 0 (a variance)");
+      ok = false;
+    }
+  return ok;
+}
+
+// Symmetry with the entry that breaks it, then PSD by factorisation (engine check).
+bool check_covariance(const Eigen::MatrixXd& cov, const std::string& pointer,
+                      std::vector<Problem>& problems) {
+  if (cov.size() == 0) return true;
+  const double scale = std::max(cov.cwiseAbs().maxCoeff(), 1e-300);
+  for (Eigen::Index i = 0; i < cov.rows(); ++i)
+    for (Eigen::Index j = 0; j < i; ++j)
+      if (std::abs(cov(i, j) - cov(j, i)) > primitives::kSymmetryTolerance * scale) {
+        add(problems,
+            pointer_append(pointer_append(pointer, static_cast<std::size_t>(i)), static_cast<std::size_t>(j)),
+            "covariance is not symmetric: differs from [" + std::to_string(j) + "][" + std::to_string(i) +
+                "]");
+        return false;
+      }
+  if (auto problem = primitives::covariance_problem(cov)) {
+    add(problems, pointer, "covariance " + *problem);
+    return false;
+  }
+  return true;
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+json noise_json(const Eigen::VectorXd& noise) {
+  if (noise.size() > 0 && (noise.array() == noise[0]).all()) return noise[0];
+  return vector_json(noise);
+}
+
+Expected<primitives::PrimitivePtr> promp_from_json(const json& j, int dims, const std::string& pointer) {
+  std::vector<Problem> problems;
+  primitives::GaussianBasis basis;
+  if (!j.contains("basis")) {
+    add(problems, pointer_append(pointer, "basis"), "is required");
+    return invalid_with("invalid ProMP", std::move(problems));
+  }
+  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), basis, problems))
+    return invalid_with("invalid ProMP", std::move(problems));
+  const long long weights = static_cast<long long>(basis.n) * dims;
+  if (weights > primitives::kMaxWeights) {
+    add(problems, pointer_append(pointer_append(pointer, "basis"), "n"),
+        "n * dims = " + std::to_string(weights) + " exceeds the limit of " +
+            std::to_string(primitives::kMaxWeights));
+    return invalid_with("invalid ProMP", std::move(problems));
+  }
+  const auto size = static_cast<Eigen::Index>(weights);
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd cov;
+  Eigen::VectorXd noise;
+  bool ok = true;
+  if (!j.contains("mean")) {
+    add(problems, pointer_append(pointer, "mean"), "is required");
+    ok = false;
+  } else {
+    ok = read_vector(j["mean"], pointer_append(pointer, "mean"), size, mean, problems) && ok;
+  }
+  if (!j.contains("cov")) {
+    add(problems, pointer_append(pointer, "cov"), "is required");
+    ok = false;
+  } else if (read_matrix(j["cov"], pointer_append(pointer, "cov"), size, size, cov, problems)) {
+    ok = check_covariance(cov, pointer_append(pointer, "cov"), problems) && ok;
+  } else {
+    ok = false;
+  }
+  if (j.contains("noise"))
+    ok = read_noise(j["noise"], pointer_append(pointer, "noise"), dims, noise, problems) && ok;
+  else
+    noise = Eigen::VectorXd::Zero(dims);
+  if (!ok) return invalid_with("invalid ProMP", std::move(problems));
+  auto promp = primitives::ProMP::create(basis, dims, std::move(mean), std::move(cov), std::move(noise));
+  if (!promp) {
+    Error e = promp.take_error();
+    for (auto& p : e.problems) p.where = pointer + p.where;
+    return invalid_with("invalid ProMP", std::move(e.problems));
+  }
+  return primitives::PrimitivePtr(std::move(promp).value());
+}
+
+}  // namespace
+
+bool read_number(const json& j, const std::string& pointer, double& out, std::vector<Problem>& problems) {
+  if (!j.is_number()) {
+    add(problems, pointer, "must be a number");
+    return false;
+  }
+  out = j.get<double>();
+  if (!std::isfinite(out)) {
+    add(problems, pointer, "must be finite");
+    return false;
+  }
+  return true;
+}
+
+bool read_vector(const json& j, const std::string& pointer, Eigen::Index size, Eigen::VectorXd& out,
+                 std::vector<Problem>& problems) {
+  if (!j.is_array()) {
+    add(problems, pointer, "must be an array of " + std::to_string(size) + " numbers");
+    return false;
+  }
+  if (static_cast<Eigen::Index>(j.size()) != size) {
+    add(problems, pointer, "must have " + std::to_string(size) + " entries, has " + std::to_string(j.size()));
+    return false;
+  }
+  out.resize(size);
+  std::size_t bad = 0;
+  for (Eigen::Index i = 0; i < size; ++i) {
+    const auto& v = j[static_cast<std::size_t>(i)];
+    if (v.is_number() && std::isfinite(v.get<double>())) {
+      out[i] = v.get<double>();
+    } else if (++bad <= kMaxProblemsPerField) {
+      add(problems, pointer_append(pointer, static_cast<std::size_t>(i)), "must be a finite number");
+    }
+  }
+  return bad == 0;
+}
+
+bool read_matrix(const json& j, const std::string& pointer, Eigen::Index rows, Eigen::Index cols,
+                 Eigen::MatrixXd& out, std::vector<Problem>& problems) {
+  const std::string shape = std::to_string(rows) + " x " + std::to_string(cols);
+  if (!j.is_array()) {
+    add(problems, pointer, "must be a " + shape + " array of arrays");
+    return false;
+  }
+  if (static_cast<Eigen::Index>(j.size()) != rows) {
+    add(problems, pointer,
+        "must have " + std::to_string(rows) + " rows (" + shape + "), has " + std::to_string(j.size()));
+    return false;
+  }
+  out.resize(rows, cols);
+  std::size_t bad = 0;
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const auto& row = j[static_cast<std::size_t>(r)];
+    const std::string row_pointer = pointer_append(pointer, static_cast<std::size_t>(r));
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols) {
+      if (++bad <= kMaxProblemsPerField)
+        add(problems, row_pointer, "must be an array of " + std::to_string(cols) + " numbers");
+      continue;
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const auto& v = row[static_cast<std::size_t>(c)];
+      if (v.is_number() && std::isfinite(v.get<double>()))
+        out(r, c) = v.get<double>();
+      else if (++bad <= kMaxProblemsPerField)
+        add(problems, pointer_append(row_pointer, static_cast<std::size_t>(c)), "must be a finite number");
+    }
+  }
+  return bad == 0;
+}
+
+Expected<primitives::PrimitivePtr> primitive_from_json(const json& j, const std::vector<std::string>& dims,
+                                                       const std::string& pointer) {
+  std::vector<Problem> problems;
+  if (!j.is_object()) {
+    add(problems, pointer, "a primitive must be an object with a \"type\"");
+    return invalid_with("invalid primitive", std::move(problems));
+  }
+  if (j.contains("dims")) {
+    // A primitive may restate the library's dimensions; they must then be exactly those.
+    const auto& d = j["dims"];
+    if (!d.is_array() || d.size() != dims.size()) {
+      add(problems, pointer_append(pointer, "dims"), "must equal the library's dims");
+    } else {
+      for (std::size_t i = 0; i < d.size(); ++i)
+        if (!d[i].is_string() || d[i].get<std::string>() != dims[i])
+          add(problems, pointer_append(pointer_append(pointer, "dims"), i),
+              d[i].is_string() ? "unknown or misplaced dimension \"" + d[i].get<std::string>() + "\""
+                               : "must be a string");
+    }
+    if (!problems.empty()) return invalid_with("invalid primitive", std::move(problems));
+  }
+  const auto type_it = j.find("type");
+  if (type_it == j.end() || !type_it->is_string()) {
+    add(problems, pointer_append(pointer, "type"), "is required: \"promp\" or \"dmp\"");
+    return invalid_with("invalid primitive", std::move(problems));
+  }
+  const std::string type = type_it->get<std::string>();
+  const int d = static_cast<int>(dims.size());
+  if (type == "promp") return promp_from_json(j, d, pointer);
+  add(problems, pointer_append(pointer, "type"),
+      "unknown primitive type \"" + type + "\" (expected \"promp\" or \"dmp\")");
+  return invalid_with("invalid primitive", std::move(problems));
+}
+
+json primitive_to_json(const primitives::Primitive& primitive) {
+  if (const auto* promp = dynamic_cast<const primitives::ProMP*>(&primitive)) {
+    return json{{"type", "promp"},
+                {"basis", {{"n", promp->basis().n}, {"overlap", promp->basis().overlap}}},
+                {"mean", vector_json(promp->mean())},
+                {"cov", matrix_json(promp->cov())},
+                {"noise", noise_json(promp->noise())}};
+  }
+  return json{{"type", std::string(primitive.type())}};
+}
+
+Expected<std::shared_ptr<const primitives::Library>> library_from_json(const json& j) {
+  std::vector<Problem> problems;
+  if (!j.is_object()) {
+    add(problems, "", "a library must be an object {\"name\", \"dims\", \"primitives\"}");
+    return invalid_with("invalid library", std::move(problems));
+  }
+  auto library = std::make_shared<primitives::Library>();
+  if (j.contains("name")) {
+    if (j["name"].is_string())
+      library->name = j["name"].get<std::string>();
+    else
+      add(problems, "/name", "must be a string");
+  }
+  const auto dims_it = j.find("dims");
+  if (dims_it == j.end()) {
+    add(problems, "/dims", "is required: an array of dimension names");
+  } else if (!dims_it->is_array() || dims_it->empty()) {
+    add(problems, "/dims", "must be a non-empty array of dimension names");
+  } else if (dims_it->size() > kMaxLibraryDims) {
+    add(problems, "/dims", "more than " + std::to_string(kMaxLibraryDims) + " dimensions (limit)");
+  } else {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < dims_it->size(); ++i) {
+      const auto& d = (*dims_it)[i];
+      if (!d.is_string() || d.get<std::string>().empty()) {
+        add(problems, pointer_append("/dims", i), "must be a non-empty string");
+      } else if (!seen.insert(d.get<std::string>()).second) {
+        add(problems, pointer_append("/dims", i),
+            "duplicate dimension name \"" + d.get<std::string>() + "\"");
+      } else {
+        library->dims.push_back(d.get<std::string>());
+      }
+    }
+  }
+  const auto prims_it = j.find("primitives");
+  if (prims_it == j.end()) {
+    add(problems, "/primitives", "is required: an object from name to primitive");
+  } else if (!prims_it->is_object()) {
+    add(problems, "/primitives", "must be an object from name to primitive");
+  } else if (prims_it->size() > kMaxLibraryPrimitives) {
+    add(problems, "/primitives",
+        "more than " + std::to_string(kMaxLibraryPrimitives) + " primitives (limit)");
+  } else if (problems.empty()) {
+    for (auto it = prims_it->begin(); it != prims_it->end(); ++it) {
+      const std::string pointer = pointer_append("/primitives", it.key());
+      if (it.key().empty()) {
+        add(problems, pointer, "a primitive needs a non-empty name");
+        continue;
+      }
+      auto primitive = primitive_from_json(it.value(), library->dims, pointer);
+      if (!primitive) {
+        Error e = primitive.take_error();
+        for (auto& p : e.problems) problems.push_back(std::move(p));
+        continue;
+      }
+      library->primitives.emplace(it.key(), std::move(primitive).value());
+    }
+  }
+  if (!problems.empty()) return invalid_with("invalid library", std::move(problems));
+  return std::shared_ptr<const primitives::Library>(std::move(library));
+}
+
+json library_to_json(const primitives::Library& library) {
+  json primitives = json::object();
+  for (const auto& [name, primitive] : library.primitives) primitives[name] = primitive_to_json(*primitive);
+  return json{{"name", library.name}, {"dims", library.dims}, {"primitives", std::move(primitives)}};
+}
+
+Expected<primitives::Point> point_from_json(const json& point, const std::vector<std::string>& dims,
+                                            const std::string& pointer) {
+  std::vector<Problem> problems;
+  if (!point.is_object()) {
+    add(problems, pointer, "a point must be an object from dimension name to number");
+    return invalid_with("invalid point", std::move(problems));
+  }
+  std::vector<std::pair<int, double>> given;
+  for (auto it = point.begin(); it != point.end(); ++it) {
+    const std::string where = pointer_append(pointer, it.key());
+    int index = -1;
+    for (std::size_t i = 0; i < dims.size(); ++i)
+      if (dims[i] == it.key()) index = static_cast<int>(i);
+    if (index < 0) {
+      add(problems, where, "unknown dimension \"" + it.key() + "\"");
+      continue;
+    }
+    double v = 0;
+    if (read_number(it.value(), where, v, problems)) given.emplace_back(index, v);
+  }
+  if (!problems.empty()) return invalid_with("invalid point", std::move(problems));
+  std::sort(given.begin(), given.end());
+  primitives::Point p;
+  p.values.resize(static_cast<Eigen::Index>(given.size()));
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    p.dims.push_back(given[i].first);
+    p.values[static_cast<Eigen::Index>(i)] = given[i].second;
+  }
+  return p;
+}
+
+json point_to_json(const Eigen::VectorXd& full_state, const std::vector<std::string>& dims) {
+  json p = json::object();
+  for (std::size_t i = 0; i < dims.size() && static_cast<Eigen::Index>(i) < full_state.size(); ++i)
+    p[dims[i]] = full_state[static_cast<Eigen::Index>(i)];
+  return p;
+}
+
+json trajectory_to_json(const primitives::Trajectory& t, const std::vector<std::string>& dims) {
+  json mean = json::object(), std_dev = json::object();
+  for (std::size_t i = 0; i < dims.size() && static_cast<Eigen::Index>(i) < t.mean.cols(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    mean[dims[i]] = vector_json(t.mean.col(c));
+    std_dev[dims[i]] = vector_json(t.std.col(c));
+  }
+  return json{{"phase", t.phase}, {"mean", std::move(mean)}, {"std", std::move(std_dev)}};
+}
+
+}  // namespace mpseq::api

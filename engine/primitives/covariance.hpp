@@ -1,0 +1,24 @@
+#pragma once
+// Checks and repairs shared by every Gaussian in the primitives: is a matrix a valid covariance,
+// and keeping one valid after an update that rounding may push slightly outside the PSD cone.
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace mpseq::primitives {
+
+// Relative tolerances: entries are compared against the largest magnitude in the matrix.
+inline constexpr double kSymmetryTolerance = 1e-9;
+inline constexpr double kPsdTolerance = 1e-9;
+
+// Empty when `cov` is finite, square, symmetric and positive semi-definite (checked by a pivoted
+// LDLT factorisation, not by looking at the diagonal); otherwise what is wrong with it.
+std::optional<std::string> covariance_problem(const Eigen::MatrixXd& cov);
+
+// Makes `cov` exactly symmetric from its lower triangle and removes negative variance left by
+// rounding: a negative diagonal entry becomes 0 together with its row and column (a variance of
+// zero admits no covariance), which is what the exact result would have been.
+void symmetrise_from_lower(Eigen::MatrixXd& cov);
+
+}  // namespace mpseq::primitives

@@ -1,0 +1,172 @@
+#include "engine/primitives/promp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include "engine/primitives/covariance.hpp"
+#include "engine/primitives/reach_search.hpp"
+
+namespace mpseq::primitives {
+
+ProMP::ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise)
+    : basis_(basis), dims_(dims), mean_(std::move(mean)), cov_(std::move(cov)), noise_(std::move(noise)) {}
+
+Expected<std::shared_ptr<const ProMP>> ProMP::create(GaussianBasis basis, int dims, Eigen::VectorXd mean,
+                                                     Eigen::MatrixXd cov, Eigen::VectorXd noise) {
+  if (basis.n < 1 || basis.n > kMaxBasisFunctions)
+    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
+  if (!(basis.overlap > 0.0 && basis.overlap < 1.0)) return Error::at("/basis/overlap", "must be in (0, 1)");
+  if (dims < 1) return Error::at("", "a primitive needs at least one dimension");
+  const long long weights = static_cast<long long>(basis.n) * dims;
+  if (weights > kMaxWeights)
+    return Error{ErrorCode::limit_exceeded, "n * dims exceeds " + std::to_string(kMaxWeights), {}};
+  if (mean.size() != weights)
+    return Error::at("/mean", "must have n * dims = " + std::to_string(weights) + " entries");
+  if (!mean.allFinite()) return Error::at("/mean", "must be finite");
+  if (cov.rows() != weights || cov.cols() != weights)
+    return Error::at("/cov", "must be " + std::to_string(weights) + " x " + std::to_string(weights));
+  if (auto problem = covariance_problem(cov)) return Error::at("/cov", *problem);
+  if (noise.size() != dims) return Error::at("/noise", "must have one entry per dimension");
+  for (Eigen::Index i = 0; i < noise.size(); ++i)
+    if (!(std::isfinite(noise[i]) && noise[i] >= 0.0)) return Error::at("/noise", "must be finite and >= 0");
+  // Store the symmetric part exactly so every later update starts from a symmetric matrix.
+  Eigen::MatrixXd sym = 0.5 * (cov + cov.transpose());
+  return std::make_shared<const ProMP>(basis, dims, std::move(mean), std::move(sym), std::move(noise));
+}
+
+Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
+  const int n = basis_.n;
+  const Eigen::VectorXd phi = basis_.activations(phase);
+  const Eigen::Index m = static_cast<Eigen::Index>(given.size());
+  Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd(m, m)};
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const int dj = given[static_cast<std::size_t>(j)];
+    g.mean[j] = phi.dot(mean_.segment(static_cast<Eigen::Index>(dj) * n, n));
+    for (Eigen::Index k = 0; k <= j; ++k) {
+      const int dk = given[static_cast<std::size_t>(k)];
+      const double c = phi.dot(
+          cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi);
+      g.cov(j, k) = c;
+      g.cov(k, j) = c;
+    }
+    g.cov(j, j) += noise_[dj];
+  }
+  return g;
+}
+
+Gaussian ProMP::state(double phase) const {
+  std::vector<int> all(static_cast<std::size_t>(dims_));
+  for (int i = 0; i < dims_; ++i) all[static_cast<std::size_t>(i)] = i;
+  return marginal(all, phase);
+}
+
+Reach ProMP::reach(const Point& p, std::optional<double> phase, const ReachOptions& options) const {
+  if (!point_is_valid(p, dims_)) {
+    Reach bad;
+    bad.distance = std::numeric_limits<double>::infinity();
+    bad.phase = phase.value_or(0.0);
+    return bad;
+  }
+  auto at = [&](double z) {
+    const Gaussian g = marginal(p.dims, z);
+    Reach r = distance_from(p, g.mean, g.cov, options);
+    r.phase = z;
+    return r;
+  };
+  if (phase) return at(std::clamp(*phase, 0.0, 1.0));
+  return most_likely_phase(at);
+}
+
+Expected<std::shared_ptr<const Primitive>> ProMP::condition(const Point& p, double phase) const {
+  auto conditioned = condition_promp(p, phase);
+  if (!conditioned) return conditioned.take_error();
+  return std::shared_ptr<const Primitive>(std::move(conditioned).value());
+}
+
+Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, double phase) const {
+  if (!point_is_valid(p, dims_))
+    return Error::invalid(
+        "the point must give valid, ascending dimensions with finite values and noise >= 0");
+  if (!(phase >= 0.0 && phase <= 1.0)) return Error::invalid("the phase must be in [0, 1]");
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  if (m == 0) return std::make_shared<const ProMP>(*this);
+  const int n = basis_.n;
+  const Eigen::Index total = mean_.size();
+  const Eigen::VectorXd phi = basis_.activations(phase);
+
+  // Psi touches one dimension's n weights per row, so Sigma Psi^T is a set of n-column blocks of
+  // Sigma times phi (N x m), never a dense N x N times N x m product.
+  Eigen::MatrixXd sigma_psi_t(total, m);
+  Eigen::VectorXd residual(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
+    sigma_psi_t.col(j).noalias() = cov_.middleCols(offset, n) * phi;
+    residual[j] = p.values[j] - phi.dot(mean_.segment(offset, n));
+  }
+  // S = Sigma* + Psi Sigma Psi^T (m x m).
+  Eigen::MatrixXd s(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
+    s.row(j).noalias() = phi.transpose() * sigma_psi_t.middleRows(offset, n);
+  }
+  s = 0.5 * (s + s.transpose()).eval();
+  for (Eigen::Index j = 0; j < m; ++j)
+    s(j, j) += p.noise ? *p.noise : noise_[p.dims[static_cast<std::size_t>(j)]];
+
+  // Cholesky of S; a noiseless point on a degenerate direction makes S singular, and then a
+  // jitter relative to S's scale stands in for the missing noise.
+  Eigen::LLT<Eigen::MatrixXd> llt(s);
+  const double scale = std::max(s.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+  for (double jitter = 1e-14; llt.info() != Eigen::Success && jitter < 1.0; jitter *= 100.0) {
+    Eigen::MatrixXd sj = s;
+    sj.diagonal().array() += jitter * scale;
+    llt.compute(sj);
+  }
+  if (llt.info() != Eigen::Success)
+    return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
+
+  // With S = L L^T and B = Sigma Psi^T L^-T: K (y - Psi mu) = B L^-1 r and K Psi Sigma = B B^T.
+  const Eigen::MatrixXd b_t = llt.matrixL().solve(sigma_psi_t.transpose());  // m x N
+  const Eigen::VectorXd whitened = llt.matrixL().solve(residual);
+  Eigen::VectorXd mean = mean_;
+  mean.noalias() += b_t.transpose() * whitened;
+  Eigen::MatrixXd cov = cov_;
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(b_t.transpose(), -1.0);
+  symmetrise_from_lower(cov);
+  return std::make_shared<const ProMP>(basis_, dims_, std::move(mean), std::move(cov), noise_);
+}
+
+Eigen::VectorXd ProMP::endpoint() const {
+  const int n = basis_.n;
+  const Eigen::VectorXd phi = basis_.activations(1.0);
+  Eigen::VectorXd end(dims_);
+  for (int i = 0; i < dims_; ++i) end[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n));
+  return end;
+}
+
+Trajectory ProMP::trajectory(int samples) const {
+  samples = std::max(samples, 1);
+  Trajectory t;
+  t.mean.resize(samples, dims_);
+  t.std.resize(samples, dims_);
+  const int n = basis_.n;
+  Eigen::VectorXd phi(n);
+  for (int s = 0; s < samples; ++s) {
+    const double z = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
+    t.phase.push_back(z);
+    basis_.activations(z, phi);
+    for (int i = 0; i < dims_; ++i) {
+      const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
+      t.mean(s, i) = phi.dot(mean_.segment(offset, n));
+      const double var = phi.dot(cov_.block(offset, offset, n, n) * phi) + noise_[i];
+      t.std(s, i) = std::sqrt(std::max(var, 0.0));
+    }
+  }
+  return t;
+}
+
+}  // namespace mpseq::primitives

@@ -1,0 +1,53 @@
+#pragma once
+// Probabilistic movement primitive (Paraschos et al.): weights w ~ N(mean, cov) over all dimensions
+// jointly, dimension-major (all n weights of dimension 0 first); the state at phase z is
+// y_z ~ N(Psi_z mean, Psi_z cov Psi_z^T + diag(noise)) where row i of Psi_z holds the basis
+// activations in dimension i's block and zeros elsewhere.
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "engine/core/expected.hpp"
+#include "engine/primitives/basis.hpp"
+#include "engine/primitives/primitive.hpp"
+
+namespace mpseq::primitives {
+
+inline constexpr int kMaxWeights = 2000;  // n * dims: the covariance is at most 2000 x 2000 (32 MB)
+
+class ProMP final : public Primitive {
+ public:
+  // Checks sizes, finiteness, a symmetric PSD covariance and non-negative noise (one per dimension).
+  static Expected<std::shared_ptr<const ProMP>> create(GaussianBasis basis, int dims, Eigen::VectorXd mean,
+                                                       Eigen::MatrixXd cov, Eigen::VectorXd noise);
+
+  std::string_view type() const override { return "promp"; }
+  int dims() const override { return dims_; }
+  Gaussian state(double phase) const override;
+  Reach reach(const Point& p, std::optional<double> phase, const ReachOptions& options) const override;
+  Expected<std::shared_ptr<const Primitive>> condition(const Point& p, double phase) const override;
+  Eigen::VectorXd endpoint() const override;
+  Trajectory trajectory(int samples) const override;
+
+  // The same conditioning with the concrete type, for callers that chain many updates.
+  Expected<std::shared_ptr<const ProMP>> condition_promp(const Point& p, double phase) const;
+  // Mean and covariance (noise included) of the given dimensions only, in the point's order.
+  Gaussian marginal(const std::vector<int>& given, double phase) const;
+
+  const GaussianBasis& basis() const { return basis_; }
+  const Eigen::VectorXd& mean() const { return mean_; }
+  const Eigen::MatrixXd& cov() const { return cov_; }
+  const Eigen::VectorXd& noise() const { return noise_; }
+
+  // Trusted construction (inputs already validated); use create() for anything from outside.
+  ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise);
+
+ private:
+  GaussianBasis basis_;
+  int dims_;
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd cov_;
+  Eigen::VectorXd noise_;
+};
+
+}  // namespace mpseq::primitives

@@ -1,0 +1,119 @@
+#include "engine/primitives/reach_search.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace mpseq::primitives {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// |diff| / sigma, with a zero-variance dimension at distance 0 when hit exactly and infinite otherwise.
+double standardised(double diff, double variance) {
+  if (variance > 0.0) return std::abs(diff) / std::sqrt(variance);
+  return diff == 0.0 ? 0.0 : kInf;
+}
+}  // namespace
+
+Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
+                    const ReachOptions& options) {
+  Reach r;
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  if (m == 0) {
+    r.reachable = true;
+    return r;
+  }
+  const Eigen::VectorXd diff = p.values - mean;
+  // The worst dimension is reported for both metrics: it says which coordinate is furthest out.
+  double worst = -1.0;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double zi = standardised(diff[i], cov(i, i));
+    if (zi > worst) {
+      worst = zi;
+      r.worst_dim = p.dims[static_cast<std::size_t>(i)];
+    }
+  }
+  if (options.metric == Metric::per_dimension) {
+    r.distance = worst;
+  } else {
+    Eigen::LLT<Eigen::MatrixXd> llt(cov);
+    if (llt.info() == Eigen::Success) {
+      r.distance = std::sqrt(std::max(0.0, llt.matrixL().solve(diff).squaredNorm()));
+    } else {
+      // A singular marginal: fall back on a pseudo-inverse through the eigen-decomposition, so
+      // a direction without variance counts as infinitely far unless the point lies on it.
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+      const double tol = 1e-12 * std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
+      const Eigen::VectorXd proj = eig.eigenvectors().transpose() * diff;
+      double q = 0.0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double lambda = eig.eigenvalues()[i];
+        if (lambda > tol)
+          q += proj[i] * proj[i] / lambda;
+        else if (std::abs(proj[i]) > 1e-12 * std::max(1.0, diff.norm()))
+          q = kInf;
+      }
+      r.distance = std::sqrt(q);
+    }
+  }
+  r.reachable = r.distance <= options.k_sigma;
+  return r;
+}
+
+Reach most_likely_phase(const std::function<Reach(double)>& at) {
+  int best = 0;
+  Reach best_reach = at(0.0);
+  best_reach.phase = 0.0;
+  for (int i = 1; i < kPhaseGridPoints; ++i) {
+    const double z = static_cast<double>(i) / (kPhaseGridPoints - 1);
+    Reach r = at(z);
+    if (r.distance < best_reach.distance) {
+      best = i;
+      best_reach = r;
+      best_reach.phase = z;
+    }
+  }
+  if (!std::isfinite(best_reach.distance)) return best_reach;
+  // Golden-section search inside the bracket around the best grid point.
+  const double step = 1.0 / (kPhaseGridPoints - 1);
+  double lo = std::max(0.0, (best - 1) * step), hi = std::min(1.0, (best + 1) * step);
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  Reach ra = at(a), rb = at(b);
+  for (int it = 0; it < 40 && hi - lo > 1e-10; ++it) {
+    if (ra.distance <= rb.distance) {
+      hi = b;
+      b = a;
+      rb = ra;
+      a = hi - g * (hi - lo);
+      ra = at(a);
+    } else {
+      lo = a;
+      a = b;
+      ra = rb;
+      b = lo + g * (hi - lo);
+      rb = at(b);
+    }
+  }
+  const double z = 0.5 * (lo + hi);
+  Reach refined = at(z);
+  refined.phase = z;
+  if (refined.distance < best_reach.distance) return refined;
+  return best_reach;
+}
+
+bool point_is_valid(const Point& p, int dims) {
+  if (static_cast<Eigen::Index>(p.dims.size()) != p.values.size()) return false;
+  for (std::size_t i = 0; i < p.dims.size(); ++i) {
+    if (p.dims[i] < 0 || p.dims[i] >= dims) return false;
+    if (i > 0 && p.dims[i] <= p.dims[i - 1]) return false;
+    if (!std::isfinite(p.values[static_cast<Eigen::Index>(i)])) return false;
+  }
+  if (p.noise && !(std::isfinite(*p.noise) && *p.noise >= 0.0)) return false;
+  return true;
+}
+
+}  // namespace mpseq::primitives

@@ -1,0 +1,28 @@
+#pragma once
+// Reachability arithmetic shared by the representations: the distance of a point from a Gaussian
+// over its given dimensions, and the search for the phase where that distance is smallest.
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "engine/primitives/point.hpp"
+#include "engine/primitives/primitive.hpp"
+
+namespace mpseq::primitives {
+
+inline constexpr int kPhaseGridPoints = 101;
+
+// Distance of p from N(mean, cov), both over p's given dimensions only (in p's order):
+// per dimension max_i |p_i - mean_i| / sigma_i (worst_dim = that dimension's library index), or the
+// square root of the Mahalanobis form. `phase` of the result is left for the caller.
+Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
+                    const ReachOptions& options);
+
+// The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then golden-section
+// refinement in the bracket around the best grid point. The returned Reach carries that phase.
+Reach most_likely_phase(const std::function<Reach(double)>& at);
+
+// True when every given dimension is a valid index below `dims`, ascending, and the values finite.
+bool point_is_valid(const Point& p, int dims);
+
+}  // namespace mpseq::primitives
