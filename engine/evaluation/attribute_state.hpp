@@ -1,0 +1,26 @@
+#pragma once
+// The attribute values threaded through a derivation (DESIGN.md § Evaluation): the transition
+// point and how much of the via-point and target lists has been consumed. Lists are only ever
+// consumed from the front, so counts stand in for the remaining lists and copying a state is cheap.
+#include <cstdint>
+#include <vector>
+
+#include "engine/evaluation/request.hpp"
+#include "engine/evaluation/result.hpp"
+#include "engine/primitives/point.hpp"
+
+namespace mpseq::evaluation {
+
+struct AttributeState {
+  primitives::Point transition;  // no dimensions: the robot may start anywhere
+  std::uint32_t viapoints_used = 0;
+  std::vector<std::uint32_t> targets_used;  // per Request::targets entry
+
+  static AttributeState initial(const Request& request);
+  AttributeSummary summary(const Request& request) const;
+};
+
+// A full state as a point over every dimension.
+primitives::Point full_point(const Eigen::VectorXd& state);
+
+}  // namespace mpseq::evaluation
