@@ -1,0 +1,69 @@
+#pragma once
+// Parsing an observed sequence of terminals with the PCFG: the inside probability (the sum over all
+// derivations) and the most probable derivation (Viterbi), for every grammar the notation admits —
+// unary rules and unary cycles (A -> B, B -> A), ambiguity, long right-hand sides, left recursion.
+//
+// The chart is Earley's (top-down prediction, so only useful items are built), filled bottom-up by
+// span: at each end position j, the constituents ending at j are finished shortest span first.
+// Rules have no empty right-hand side, so only unary rules can feed a span into itself; those are
+// solved exactly per strongly connected component of the unary graph: inside = (I − U)⁻¹ β₀ and
+// Viterbi by Bellman–Ford relaxation. Probabilities are kept as logs, so a 1000-symbol sentence
+// whose probability underflows a double still has its exact log.
+//
+// Several start symbols are equally likely: P(w) = (1/|S|) Σ_S inside(S, w), and the Viterbi
+// probability includes that factor.
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/core/expected.hpp"
+#include "engine/grammar/derivation.hpp"
+#include "engine/grammar/grammar.hpp"
+
+namespace mpseq::grammar {
+
+inline constexpr std::size_t kMaxSequenceLength = 100'000;
+
+struct ParseOptions {
+  std::size_t max_items = 20'000'000;  // chart items and constituents; beyond, limit_exceeded
+};
+
+struct BestParse {
+  double probability = 0.0;  // of the Viterbi derivation
+  double log_probability = 0.0;
+  Derivation tree;  // its leaves are the input
+};
+
+struct ParseResult {
+  double probability = 0.0;            // inside probability of the whole sequence
+  double log_probability = -INFINITY;  // -inf when the sequence is outside the language
+  std::optional<BestParse> best;       // none when outside the language
+  std::size_t chart_items = 0;         // work done, for benchmarks and limits
+};
+
+// The sequence as symbols; every unknown name or nonterminal is a problem at "/sequence/<i>".
+Expected<std::vector<SymbolId>> to_sequence(const Grammar& grammar, std::span<const std::string> names);
+
+// A parser for one grammar: the tables it builds once (rule indexes, unary closure) are shared by
+// every parse. Holds a reference: the grammar must outlive it. parse() is const and thread-safe.
+class Parser {
+ public:
+  explicit Parser(const Grammar& grammar);
+  Expected<ParseResult> parse(std::span<const SymbolId> sequence, const ParseOptions& options = {}) const;
+
+  struct Tables;
+
+ private:
+  const Grammar* grammar_;
+  std::shared_ptr<const Tables> tables_;
+};
+
+// Builds the tables and parses once.
+Expected<ParseResult> parse(const Grammar& grammar, std::span<const SymbolId> sequence,
+                            const ParseOptions& options = {});
+
+}  // namespace mpseq::grammar

@@ -1,0 +1,39 @@
+#pragma once
+// Sentences of the plain PCFG (no attributes), drawn top-down: each nonterminal picks one of its
+// rules with the rule's probability. Reproducible on every machine: sample i of a call with seed s
+// draws from Random::stream(s, i) only, so it does not depend on n or on the other samples.
+// Several start symbols are equally likely.
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/expected.hpp"
+#include "engine/core/random.hpp"
+#include "engine/grammar/derivation.hpp"
+#include "engine/grammar/grammar.hpp"
+
+namespace mpseq::grammar {
+
+struct SampleOptions {
+  std::size_t max_depth = 64;         // nonterminal levels from the root; deeper is an error
+  std::size_t max_nodes = 1'000'000;  // nodes of one tree, so a wide tree cannot exhaust memory
+};
+
+inline constexpr std::size_t kMaxSamples = 10'000;       // per call
+inline constexpr std::size_t kMaxSampleDepth = 100'000;  // the largest max_depth accepted
+
+struct Sample {
+  std::vector<SymbolId> terminals;
+  double probability = 1.0;      // of this derivation: the product of its rules' probabilities
+  double log_probability = 0.0;  // the same as a log, exact where the product underflows
+  Derivation tree;
+};
+
+// One sentence. Fails with budget_exhausted, naming the bound, when the derivation grows deeper
+// than max_depth or larger than max_nodes.
+Expected<Sample> sample_one(const Grammar& grammar, Random& random, const SampleOptions& options = {});
+
+// n sentences; sample i uses Random::stream(seed, i). Fails on the first sample that hits a bound.
+Expected<std::vector<Sample>> sample(const Grammar& grammar, std::size_t n, std::uint64_t seed,
+                                     const SampleOptions& options = {});
+
+}  // namespace mpseq::grammar

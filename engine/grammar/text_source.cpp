@@ -1,0 +1,112 @@
+#include "engine/grammar/text_source.hpp"
+
+#include <cstdint>
+#include <cstdio>
+
+#include "engine/grammar/limits.hpp"
+
+namespace mpseq::grammar {
+namespace {
+
+// Length of the valid UTF-8 sequence at s[i], or 0 when it is not one (overlong forms,
+// surrogates and code points above U+10FFFF are invalid too).
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  std::size_t n;
+  std::uint32_t cp;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2, cp = c & 0x1F;
+  else if (c >= 0xE0 && c <= 0xEF)
+    n = 3, cp = c & 0x0F;
+  else if (c >= 0xF0 && c <= 0xF4)
+    n = 4, cp = c & 0x07;
+  else
+    return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (b(i + k) & 0x3F);
+  }
+  if ((n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF))
+    return 0;
+  return n;
+}
+
+}  // namespace
+
+std::string location(const SourceLine& line, std::size_t byte_offset) {
+  std::size_t column = 1;
+  for (std::size_t i = 0; i < byte_offset && i < line.text.size(); ++i)
+    if ((static_cast<unsigned char>(line.text[i]) & 0xC0) != 0x80) ++column;
+  return std::to_string(line.number) + ":" + std::to_string(column);
+}
+
+std::string character_at(std::string_view text, std::size_t byte_offset) {
+  if (byte_offset >= text.size()) return "end of line";
+  std::size_t n = utf8_length(text, byte_offset);
+  return std::string(text.substr(byte_offset, n == 0 ? 1 : n));
+}
+
+Expected<std::vector<SourceLine>> split_source(std::string_view document) {
+  if (document.size() > limits::kMaxDocumentBytes)
+    return Error{ErrorCode::limit_exceeded,
+                 "the grammar is " + std::to_string(document.size()) + " bytes; the limit is " +
+                     std::to_string(limits::kMaxDocumentBytes) + " bytes (8 MiB)",
+                 {Problem{"1:1", "document larger than 8 MiB"}}};
+  if (document.substr(0, 3) == "\xEF\xBB\xBF") document.remove_prefix(3);
+
+  std::vector<SourceLine> lines;
+  std::vector<Problem> problems;
+  bool too_long = false;
+  std::size_t start = 0;
+  std::size_t number = 1;
+  while (start <= document.size()) {
+    std::size_t end = document.find('\n', start);
+    if (end == std::string_view::npos) end = document.size();
+    std::string_view text = document.substr(start, end - start);
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    SourceLine line{number, text};
+    if (text.size() > limits::kMaxLineBytes) {
+      problems.push_back({location(line, limits::kMaxLineBytes),
+                          "line is longer than " + std::to_string(limits::kMaxLineBytes) + " bytes"});
+      too_long = true;
+    } else {
+      for (std::size_t i = 0; i < text.size();) {
+        std::size_t n = utf8_length(text, i);
+        if (n == 0) {
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[i]));
+          problems.push_back({location(line, i), std::string("byte ") + hex + " is not valid UTF-8"});
+          ++i;
+          continue;
+        }
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (n == 1 && (c < 0x20 || c == 0x7F) && c != '\t') {
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "0x%02X", c);
+          problems.push_back(
+              {location(line, i), std::string("control character ") + hex + " is not allowed"});
+        }
+        i += n;
+      }
+    }
+    if (problems.size() >= limits::kMaxProblems) break;
+    lines.push_back(line);
+    if (end == document.size()) break;
+    start = end + 1;
+    ++number;
+  }
+  if (!problems.empty()) {
+    const auto code = too_long ? ErrorCode::limit_exceeded : ErrorCode::invalid_input;
+    std::string message = problems.size() == 1
+                              ? problems.front().where + ": " + problems.front().message
+                              : "the grammar text has " + std::to_string(problems.size()) +
+                                    " encoding problems, the first at " + problems.front().where;
+    return Error{code, std::move(message), std::move(problems)};
+  }
+  return lines;
+}
+
+}  // namespace mpseq::grammar
