@@ -29,7 +29,7 @@ std::shared_ptr<const primitives::Library> pick_and_place_library() {
   const DimensionSpec closed_hand{0.0, 0.0, 0.05, 0.05, true};
   auto pick = [&](double to_x) {
     return make_promp(
-        {{hx, to_x, 0.05, 0.05}, {hy, 0.30, 0.05, 0.05}, {hz, tz, 0.05, 0.01, false, 0.1}, open_hand});
+        {{hx, to_x, 0.05, 0.05}, {hy, 0.30, 0.05, 0.05}, {hz, tz, 0.05, 0.01, false, 0.0, 0.1}, open_hand});
   };
   // A hand movement in place: the arm stays wherever it is (rigid, wide) while the gripper moves.
   auto hand = [&](double from, double to) {
@@ -39,8 +39,10 @@ std::shared_ptr<const primitives::Library> pick_and_place_library() {
                        {from, to, 0.05, 0.02}});
   };
   auto place = [&](double to_y) {
-    return make_promp(
-        {{0.55, 0.50, 0.15, 0.08}, {0.30, to_y, 0.10, 0.03}, {tz, tz, 0.05, 0.01, false, 0.2}, closed_hand});
+    return make_promp({{0.55, 0.50, 0.15, 0.08},
+                       {0.30, to_y, 0.10, 0.03},
+                       {tz, tz, 0.05, 0.01, false, 0.0, 0.2},
+                       closed_hand});
   };
   library->primitives["pick_near"] = pick(0.45);
   library->primitives["pick_far"] = pick(0.70);

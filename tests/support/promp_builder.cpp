@@ -39,7 +39,8 @@ std::shared_ptr<const primitives::ProMP> make_promp(const std::vector<DimensionS
     mean.segment(i * n, n) = spec.from * down + spec.to * up + spec.arc * bump;
     auto block = cov.block(i * n, i * n, n, n);
     if (spec.rigid) {
-      block = spec.sd_start * spec.sd_start * ones * ones.transpose();
+      block = spec.sd_start * spec.sd_start * ones * ones.transpose() +
+              spec.drift * spec.drift * up * up.transpose();
     } else {
       block = spec.sd_start * spec.sd_start * down * down.transpose() +
               spec.sd_end * spec.sd_end * up * up.transpose();

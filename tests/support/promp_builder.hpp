@@ -16,7 +16,8 @@ struct DimensionSpec {
   // Rigid: the whole trajectory shifts as one (start and end move together, sd_start everywhere).
   // Otherwise start and end vary independently, so conditioning the start leaves the end's spread.
   bool rigid = false;
-  double arc = 0.0;  // added to the mean as arc·4z(1−z): a lift in the middle (0 at both ends)
+  double drift = 0.0;  // rigid only: extra spread at the end, so the end varies around start + (to − from)
+  double arc = 0.0;    // added to the mean as arc·4z(1−z): a lift in the middle (0 at both ends)
 };
 
 std::shared_ptr<const primitives::ProMP> make_promp(const std::vector<DimensionSpec>& dims, int basis_n = 10,
