@@ -8,9 +8,9 @@ namespace mpseq::grammar::limits {
 
 inline constexpr std::size_t kMaxDocumentBytes = 8u << 20;  // 8 MiB, the same as an HTTP body
 inline constexpr std::size_t kMaxLineBytes = 64u << 10;     // 64 KiB per line of text notation
-inline constexpr std::size_t kMaxNameBytes = 256;           // a symbol, primitive, keyword or grammar name
+inline constexpr std::size_t kMaxNameBytes = 128;           // a symbol, primitive, keyword or grammar name
 inline constexpr std::size_t kMaxSymbols = 65536;           // distinct symbols
-inline constexpr std::size_t kMaxRules = 262144;            // rules (alternatives) in all
+inline constexpr std::size_t kMaxRules = 100000;            // rules (alternatives) in all
 inline constexpr std::size_t kMaxRhsLength = 1024;          // symbols on one right-hand side
 inline constexpr std::size_t kMaxStartSymbols = 1024;
 inline constexpr std::size_t kMaxKeywords = 64;   // keywords of one terminal

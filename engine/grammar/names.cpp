@@ -6,7 +6,7 @@ namespace mpseq::grammar {
 
 std::string_view name_defect(std::string_view name) {
   if (name.empty()) return "is empty";
-  if (name.size() > limits::kMaxNameBytes) return "is longer than 256 bytes";
+  if (name.size() > limits::kMaxNameBytes) return "is longer than 128 bytes";
   for (std::size_t i = 0; i < name.size(); ++i) {
     if (!is_name_char(name[i])) return "contains a character other than letters, digits, '_', '.' and '-'";
     if (name[i] == '-' && i + 1 < name.size() && name[i + 1] == '>') return "contains '->'";

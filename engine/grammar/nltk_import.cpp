@@ -70,7 +70,7 @@ class NltkReader {
       fail(here(), "expected " + std::string(what_for) + " here, found " + what() +
                        " (nonterminals use letters, digits, '_', '.' and '-')");
     std::string_view n = text_.substr(start, pos_ - start);
-    if (n.size() > limits::kMaxNameBytes) fail(location(*line_, start), "name longer than 256 bytes");
+    if (n.size() > limits::kMaxNameBytes) fail(location(*line_, start), "name longer than 128 bytes");
     return std::string(n);
   }
 

@@ -15,7 +15,7 @@
 // A nonterminal may have several rule lines; its alternatives are all its rules, in the order
 // written. Every alternative ends with its probability in parentheses. Symbols, primitives and
 // keywords are names (names.hpp). Limits (limits.hpp): 8 MiB, 64 KiB a line, 65 536 symbols,
-// 262 144 rules, 1 024 symbols on a right-hand side, 256 bytes a name; the input must be UTF-8.
+// 100 000 rules, 1 024 symbols on a right-hand side, 128 bytes a name; the input must be UTF-8.
 #include <string>
 #include <string_view>
 

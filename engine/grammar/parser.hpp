@@ -26,7 +26,7 @@
 
 namespace mpseq::grammar {
 
-inline constexpr std::size_t kMaxSequenceLength = 100'000;
+inline constexpr std::size_t kMaxSequenceLength = 10'000;  // Viterbi trees stay shallow enough to print
 
 struct ParseOptions {
   std::size_t max_items = 20'000'000;  // chart items and constituents; beyond, limit_exceeded

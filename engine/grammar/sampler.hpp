@@ -19,7 +19,7 @@ struct SampleOptions {
 };
 
 inline constexpr std::size_t kMaxSamples = 10'000;       // per call
-inline constexpr std::size_t kMaxSampleDepth = 100'000;  // the largest max_depth accepted
+inline constexpr std::size_t kMaxSampleDepth = 10'000;  // the largest max_depth accepted
 
 struct Sample {
   std::vector<SymbolId> terminals;

@@ -1,0 +1,182 @@
+#include "api/grammar_handlers.hpp"
+
+#include <cmath>
+
+#include "api/grammar_json.hpp"
+#include "api/json_body.hpp"
+#include "api/problem.hpp"
+#include "engine/evaluation/compatibility.hpp"
+#include "engine/grammar/parser.hpp"
+#include "engine/grammar/sampler.hpp"
+#include "engine/grammar/validation.hpp"
+
+namespace mpseq::api {
+namespace {
+
+using nlohmann::json;
+
+std::string dump(const json& j) {
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+json log_or_null(double log_p) {
+  return std::isfinite(log_p) ? json(log_p) : json(nullptr);
+}
+
+Response unprocessable(const std::string& detail, const std::vector<Problem>& problems,
+                       const Request* request) {
+  return problem(422, "Unprocessable Content", detail, problems,
+                 request ? request->request_id : std::string());
+}
+
+// The body as an object; an empty body is {} for operations whose members are all optional.
+Expected<json> body_object(const Request& request, bool empty_allowed) {
+  if (request.body.empty() && empty_allowed) return json::object();
+  auto j = parse_json_body(request.body);
+  if (!j) return j.take_error();
+  if (!j->is_object()) return Error::at("", "the body must be a JSON object");
+  return j;
+}
+
+// An unsigned integer member within [lo, hi], or a problem at its pointer.
+bool read_count(const json& body, const char* key, std::uint64_t lo, std::uint64_t hi, std::uint64_t& out,
+                std::vector<Problem>& problems) {
+  if (!body.contains(key)) return true;
+  const json& v = body[key];
+  const std::string at = std::string("/") + key;
+  if (!v.is_number_integer()) {
+    problems.push_back({at, "must be an integer"});
+    return false;
+  }
+  if (v.is_number_unsigned()) {
+    out = v.get<std::uint64_t>();
+  } else {
+    const auto s = v.get<std::int64_t>();
+    if (s < 0) {
+      problems.push_back({at, "must not be negative"});
+      return false;
+    }
+    out = static_cast<std::uint64_t>(s);
+  }
+  if (out < lo || out > hi) {
+    problems.push_back({at, "must be between " + std::to_string(lo) + " and " + std::to_string(hi)});
+    return false;
+  }
+  return true;
+}
+
+void reject_unknown(const json& body, std::initializer_list<const char*> known,
+                    std::vector<Problem>& problems) {
+  for (const auto& [key, value] : body.items()) {
+    (void)value;
+    bool ok = false;
+    for (const char* k : known) ok = ok || key == k;
+    if (!ok) problems.push_back({pointer_append("", key), "unknown member"});
+  }
+}
+
+}  // namespace
+
+Response handle_validate(std::string_view grammar_document, const primitives::Library* library) {
+  GrammarFormat format = GrammarFormat::automatic;
+  auto spec = read_grammar_spec(grammar_document, GrammarFormat::automatic, &format);
+  if (!spec) return problem(spec.error());
+  std::vector<Problem> problems = grammar::validate(*spec);
+  std::optional<grammar::Grammar> built;
+  if (grammar::blocking_problems(*spec).empty()) {
+    auto g = grammar::Grammar::build(*spec);
+    if (g) built.emplace(std::move(*g));
+  }
+  if (library && built) {
+    auto incompatible = evaluation::check_compatibility(*built, *library);
+    problems.insert(problems.end(), incompatible.begin(), incompatible.end());
+  }
+  if (!problems.empty()) {
+    std::string detail = problems.size() == 1
+                             ? "the grammar has a problem: " + problems.front().message
+                             : "the grammar has " + std::to_string(problems.size()) + " problems";
+    return unprocessable(detail, problems, nullptr);
+  }
+  json out = {{"valid", true},
+              {"format", to_string(format)},
+              {"name", built->name()},
+              {"start", grammar::effective_start(*spec)},
+              {"counts",
+               {{"rules", built->rules().size()},
+                {"nonterminals", built->nonterminals().size()},
+                {"terminals", built->terminals().size()}}},
+              {"grammar", grammar_to_json(*spec)},
+              {"text", grammar_to_text(*spec)}};
+  if (library) out["library"] = library->name;
+  return json_response(200, dump(out));
+}
+
+Response handle_parse(const grammar::Grammar& grammar, const Request& request) {
+  auto body = body_object(request, false);
+  if (!body) return problem(body.error(), request.request_id);
+  std::vector<Problem> problems;
+  reject_unknown(*body, {"sequence"}, problems);
+  std::vector<std::string> names;
+  if (!body->contains("sequence")) {
+    problems.push_back({"/sequence", "is required: the terminals to parse, as an array of names"});
+  } else if (!(*body)["sequence"].is_array()) {
+    problems.push_back({"/sequence", "must be an array of terminal names"});
+  } else {
+    const json& seq = (*body)["sequence"];
+    if (seq.size() > grammar::kMaxSequenceLength) {
+      return problem(Error{ErrorCode::limit_exceeded,
+                           "the sequence has " + std::to_string(seq.size()) + " symbols; the limit is " +
+                               std::to_string(grammar::kMaxSequenceLength),
+                           {Problem{"/sequence", "too long"}}},
+                     request.request_id);
+    }
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      if (!seq[i].is_string())
+        problems.push_back({pointer_append("/sequence", i), "must be a string"});
+      else
+        names.push_back(seq[i].get<std::string>());
+    }
+  }
+  if (!problems.empty()) return unprocessable("invalid parse request", problems, &request);
+  auto sequence = grammar::to_sequence(grammar, names);
+  if (!sequence) return problem(sequence.error(), request.request_id);
+  auto result = grammar::parse(grammar, *sequence);
+  if (!result) return problem(result.error(), request.request_id);
+  json out = {{"probability", result->probability},
+              {"log_probability", log_or_null(result->log_probability)}};
+  if (result->best)
+    out["best"] = {{"probability", result->best->probability},
+                   {"log_probability", result->best->log_probability},
+                   {"tree", derivation_to_json(grammar, result->best->tree)}};
+  else
+    out["best"] = nullptr;
+  return json_response(200, dump(out));
+}
+
+Response handle_sample(const grammar::Grammar& grammar, const Request& request) {
+  auto body = body_object(request, true);
+  if (!body) return problem(body.error(), request.request_id);
+  std::vector<Problem> problems;
+  reject_unknown(*body, {"n", "seed", "max_depth"}, problems);
+  std::uint64_t n = 1, seed = 0, max_depth = grammar::SampleOptions{}.max_depth;
+  read_count(*body, "n", 1, grammar::kMaxSamples, n, problems);
+  read_count(*body, "seed", 0, UINT64_MAX, seed, problems);
+  read_count(*body, "max_depth", 1, grammar::kMaxSampleDepth, max_depth, problems);
+  if (!problems.empty()) return unprocessable("invalid sample request", problems, &request);
+  grammar::SampleOptions options;
+  options.max_depth = max_depth;
+  auto samples = grammar::sample(grammar, n, seed, options);
+  if (!samples) return problem(samples.error(), request.request_id);
+  json list = json::array();
+  for (const auto& s : *samples) {
+    json terminals = json::array();
+    for (auto t : s.terminals) terminals.push_back(grammar.symbol_name(t));
+    list.push_back({{"terminals", std::move(terminals)},
+                    {"probability", s.probability},
+                    {"log_probability", s.log_probability},
+                    {"tree", derivation_to_json(grammar, s.tree)}});
+  }
+  return json_response(200, dump({{"seed", seed}, {"samples", std::move(list)}}));
+}
+
+}  // namespace mpseq::api
