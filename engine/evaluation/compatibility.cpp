@@ -2,7 +2,8 @@
 
 namespace mpseq::evaluation {
 
-std::vector<Problem> check_compatibility(const grammar::Grammar& grammar, const primitives::Library& library) {
+std::vector<Problem> check_compatibility(const grammar::Grammar& grammar,
+                                         const primitives::Library& library) {
   std::vector<Problem> problems;
   for (grammar::SymbolId t : grammar.terminals()) {
     const auto& name = grammar.symbol_name(t);

@@ -77,8 +77,18 @@ void Explanation::terminal_failed(grammar::SymbolId terminal, const TerminalFail
       break;
   }
   Failure& f = entry(key, failure.assertion, progress, path);
-  if (std::find(f.primitives.begin(), f.primitives.end(), primitive) == f.primitives.end())
-    f.primitives.push_back(primitive);
+  // Listed in the grammar's order of symbols, not in the (random) order they were tried.
+  auto& tried = tried_[key];
+  if (auto at = std::lower_bound(tried.begin(), tried.end(), terminal);
+      at == tried.end() || *at != terminal) {
+    tried.insert(at, terminal);
+    f.primitives.clear();
+    for (auto s : tried) {
+      const auto& name = grammar_.terminal(s).primitive;
+      if (std::find(f.primitives.begin(), f.primitives.end(), name) == f.primitives.end())
+        f.primitives.push_back(name);
+    }
+  }
   const bool closer = f.count == 1 || failure.reach.distance < f.distance;
   if (f.count == 1) {
     f.keyword =

@@ -54,6 +54,7 @@ class Explanation {
   const Request& request_;
   std::map<Key, Failure> entries_;
   std::map<Key, std::uint64_t> order_;
+  std::map<Key, std::vector<grammar::SymbolId>> tried_;     // terminals that failed it, in symbol order
   std::map<std::uint32_t, Failure> closest_viapoint_miss_;  // via-point index → closest miss
 };
 
