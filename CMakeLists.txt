@@ -17,6 +17,13 @@ endif()
 option(MPSEQ_BUILD_TESTS "Build the test suites" ON)
 option(MPSEQ_BUILD_BENCH "Build the benchmarks" ON)
 option(MPSEQ_BUILD_SERVER "Build the mpseq binary" ON)
+option(MPSEQ_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang++; instruments every library)" OFF)
+if(MPSEQ_BUILD_FUZZ)
+  # Coverage instrumentation and sanitizers for everything the fuzz targets link (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -48,4 +55,7 @@ endif()
 if(MPSEQ_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(MPSEQ_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
