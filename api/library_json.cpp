@@ -8,6 +8,7 @@
 #include "api/json_body.hpp"
 #include "engine/primitives/basis.hpp"
 #include "engine/primitives/covariance.hpp"
+#include "engine/primitives/dmp.hpp"
 #include "engine/primitives/promp.hpp"
 
 namespace mpseq::api {
@@ -199,6 +200,103 @@ Expected<primitives::PrimitivePtr> promp_from_json(const json& j, int dims, cons
   return primitives::PrimitivePtr(std::move(promp).value());
 }
 
+// A Gaussian region {"mean": [d], "cov": [[d x d]]} of a DMP's start or goal.
+bool read_region(const json& j, const std::string& pointer, int dims, primitives::Gaussian& out,
+                 std::vector<Problem>& problems) {
+  if (!j.is_object()) {
+    add(problems, pointer, "must be an object {\"mean\": [..], \"cov\": [[..]]}");
+    return false;
+  }
+  bool ok = true;
+  for (const char* key : {"mean", "cov"})
+    if (!j.contains(key)) {
+      add(problems, pointer_append(pointer, key), "is required");
+      ok = false;
+    }
+  if (!ok) return false;
+  ok = read_vector(j["mean"], pointer_append(pointer, "mean"), dims, out.mean, problems);
+  if (read_matrix(j["cov"], pointer_append(pointer, "cov"), dims, dims, out.cov, problems))
+    ok = check_covariance(out.cov, pointer_append(pointer, "cov"), problems) && ok;
+  else
+    ok = false;
+  return ok;
+}
+
+Expected<primitives::PrimitivePtr> dmp_from_json(const json& j, int dims, const std::string& pointer) {
+  std::vector<Problem> problems;
+  primitives::GaussianBasis basis;
+  if (!j.contains("basis")) {
+    add(problems, pointer_append(pointer, "basis"), "is required");
+    return invalid_with("invalid DMP", std::move(problems));
+  }
+  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), basis, problems))
+    return invalid_with("invalid DMP", std::move(problems));
+  const long long size = static_cast<long long>(basis.n) * dims;
+  if (size > primitives::kMaxWeights) {
+    add(problems, pointer_append(pointer_append(pointer, "basis"), "n"),
+        "n * dims = " + std::to_string(size) + " exceeds the limit of " +
+            std::to_string(primitives::kMaxWeights));
+    return invalid_with("invalid DMP", std::move(problems));
+  }
+  bool ok = true;
+  primitives::DmpGains gains;
+  if (j.contains("gains")) {
+    const auto& g = j["gains"];
+    const std::string gp = pointer_append(pointer, "gains");
+    if (!g.is_object()) {
+      add(problems, gp, "must be an object {\"stiffness\", \"damping\", \"alpha_phase\"}");
+      ok = false;
+    } else {
+      for (auto [key, target] : {std::pair<const char*, double*>{"stiffness", &gains.stiffness},
+                                 std::pair<const char*, double*>{"damping", &gains.damping},
+                                 std::pair<const char*, double*>{"alpha_phase", &gains.alpha_phase}}) {
+        if (!g.contains(key)) continue;
+        double v = 0;
+        if (!read_number(g[key], pointer_append(gp, key), v, problems))
+          ok = false;
+        else if (v <= 0.0) {
+          add(problems, pointer_append(gp, key), "must be > 0");
+          ok = false;
+        } else {
+          *target = v;
+        }
+      }
+    }
+  }
+  Eigen::VectorXd weights, noise;
+  primitives::Gaussian start, goal;
+  if (!j.contains("weights")) {
+    add(problems, pointer_append(pointer, "weights"), "is required");
+    ok = false;
+  } else {
+    ok = read_vector(j["weights"], pointer_append(pointer, "weights"), static_cast<Eigen::Index>(size),
+                     weights, problems) &&
+         ok;
+  }
+  for (auto [key, region] : {std::pair<const char*, primitives::Gaussian*>{"start", &start},
+                             std::pair<const char*, primitives::Gaussian*>{"goal", &goal}}) {
+    if (!j.contains(key)) {
+      add(problems, pointer_append(pointer, key), "is required");
+      ok = false;
+    } else {
+      ok = read_region(j[key], pointer_append(pointer, key), dims, *region, problems) && ok;
+    }
+  }
+  if (j.contains("noise"))
+    ok = read_noise(j["noise"], pointer_append(pointer, "noise"), dims, noise, problems) && ok;
+  else
+    noise = Eigen::VectorXd::Zero(dims);
+  if (!ok) return invalid_with("invalid DMP", std::move(problems));
+  auto dmp = primitives::DMP::create(basis, gains, std::move(weights), std::move(start), std::move(goal),
+                                     std::move(noise));
+  if (!dmp) {
+    Error e = dmp.take_error();
+    for (auto& p : e.problems) p.where = pointer + p.where;
+    return invalid_with("invalid DMP", std::move(e.problems));
+  }
+  return primitives::PrimitivePtr(std::move(dmp).value());
+}
+
 }  // namespace
 
 bool read_number(const json& j, const std::string& pointer, double& out, std::vector<Problem>& problems) {
@@ -299,6 +397,7 @@ Expected<primitives::PrimitivePtr> primitive_from_json(const json& j, const std:
   const std::string type = type_it->get<std::string>();
   const int d = static_cast<int>(dims.size());
   if (type == "promp") return promp_from_json(j, d, pointer);
+  if (type == "dmp") return dmp_from_json(j, d, pointer);
   add(problems, pointer_append(pointer, "type"),
       "unknown primitive type \"" + type + "\" (expected \"promp\" or \"dmp\")");
   return invalid_with("invalid primitive", std::move(problems));
@@ -311,6 +410,21 @@ json primitive_to_json(const primitives::Primitive& primitive) {
                 {"mean", vector_json(promp->mean())},
                 {"cov", matrix_json(promp->cov())},
                 {"noise", noise_json(promp->noise())}};
+  }
+  if (const auto* dmp = dynamic_cast<const primitives::DMP*>(&primitive)) {
+    const auto region = [](const primitives::Gaussian& g) {
+      return json{{"mean", vector_json(g.mean)}, {"cov", matrix_json(g.cov)}};
+    };
+    return json{{"type", "dmp"},
+                {"basis", {{"n", dmp->basis().n}, {"overlap", dmp->basis().overlap}}},
+                {"gains",
+                 {{"stiffness", dmp->gains().stiffness},
+                  {"damping", dmp->gains().damping},
+                  {"alpha_phase", dmp->gains().alpha_phase}}},
+                {"weights", vector_json(dmp->weights())},
+                {"start", region(dmp->start())},
+                {"goal", region(dmp->goal())},
+                {"noise", noise_json(dmp->noise())}};
   }
   return json{{"type", std::string(primitive.type())}};
 }

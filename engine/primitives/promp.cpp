@@ -120,7 +120,10 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   // Cholesky of S; a noiseless point on a degenerate direction makes S singular, and then a
   // jitter relative to S's scale stands in for the missing noise.
   Eigen::LLT<Eigen::MatrixXd> llt(s);
-  const double scale = std::max(s.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+  // The scale of the prior variance at this phase, so the jitter is meaningful even when S itself
+  // has collapsed to (rounding noise around) zero after earlier noiseless conditionings.
+  const double prior_scale = cov_.diagonal().maxCoeff() * phi.squaredNorm();
+  const double scale = std::max({s.diagonal().cwiseAbs().maxCoeff(), prior_scale, 1e-300});
   for (double jitter = 1e-14; llt.info() != Eigen::Success && jitter < 1.0; jitter *= 100.0) {
     Eigen::MatrixXd sj = s;
     sj.diagonal().array() += jitter * scale;

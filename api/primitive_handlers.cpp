@@ -1,0 +1,303 @@
+#include "api/primitive_handlers.hpp"
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_body.hpp"
+#include "api/library_json.hpp"
+#include "api/problem.hpp"
+#include "engine/primitives/dmp.hpp"
+#include "engine/primitives/learning.hpp"
+#include "engine/primitives/promp.hpp"
+
+namespace mpseq::api {
+
+namespace {
+
+using nlohmann::json;
+
+Response invalid(const Request& request, const std::string& detail, std::vector<Problem> problems) {
+  return problem(Error{ErrorCode::invalid_input, detail, std::move(problems)}, request.request_id);
+}
+
+Response invalid_at(const Request& request, const std::string& where, const std::string& message) {
+  return problem(Error::at(where, message), request.request_id);
+}
+
+struct ConditionPoint {
+  primitives::Point point;
+  std::optional<double> phase;
+};
+
+}  // namespace
+
+Response handle_condition(const primitives::Library& library, const Request& request) {
+  const auto name_it = request.params.find("name");
+  const std::string name = name_it == request.params.end() ? "" : name_it->second;
+  const auto primitive = library.find(name);
+  if (!primitive)
+    return problem(Error{ErrorCode::not_found,
+                         "no primitive \"" + name + "\" in library \"" + library.name + "\"",
+                         {Problem{"", "unknown primitive"}}},
+                   request.request_id);
+  auto parsed = parse_json_body(request.body);
+  if (!parsed) return problem(parsed.error(), request.request_id);
+  const json& body = *parsed;
+  if (!body.is_object()) return invalid_at(request, "", "the body must be an object {\"points\": [..]}");
+
+  std::vector<Problem> problems;
+  primitives::ReachOptions options;
+  if (body.contains("options")) {
+    const auto& o = body["options"];
+    if (!o.is_object()) {
+      problems.push_back({"/options", "must be an object"});
+    } else {
+      if (o.contains("k_sigma")) {
+        double k = 0;
+        if (read_number(o["k_sigma"], "/options/k_sigma", k, problems)) {
+          if (k > 0)
+            options.k_sigma = k;
+          else
+            problems.push_back({"/options/k_sigma", "must be > 0"});
+        }
+      }
+      if (o.contains("metric")) {
+        const auto& m = o["metric"];
+        if (m == "per_dimension")
+          options.metric = primitives::Metric::per_dimension;
+        else if (m == "mahalanobis")
+          options.metric = primitives::Metric::mahalanobis;
+        else
+          problems.push_back({"/options/metric", "must be \"per_dimension\" or \"mahalanobis\""});
+      }
+    }
+  }
+  int samples = kDefaultTrajectorySamples;
+  if (body.contains("trajectory_samples")) {
+    const auto& t = body["trajectory_samples"];
+    if (!t.is_number_integer() || t.get<long long>() < 1 || t.get<long long>() > kMaxTrajectorySamples)
+      problems.push_back({"/trajectory_samples",
+                          "must be an integer between 1 and " + std::to_string(kMaxTrajectorySamples)});
+    else
+      samples = t.get<int>();
+  }
+  std::vector<ConditionPoint> points;
+  const auto points_it = body.find("points");
+  if (points_it == body.end()) {
+    problems.push_back({"/points", "is required: an array of {\"point\", \"phase\"?, \"noise\"?}"});
+  } else if (!points_it->is_array()) {
+    problems.push_back({"/points", "must be an array"});
+  } else if (points_it->size() > static_cast<std::size_t>(kMaxConditionPoints)) {
+    problems.push_back({"/points", "more than " + std::to_string(kMaxConditionPoints) + " points (limit)"});
+  } else {
+    for (std::size_t i = 0; i < points_it->size(); ++i) {
+      const auto& entry = (*points_it)[i];
+      const std::string at = pointer_append("/points", i);
+      if (!entry.is_object() || !entry.contains("point")) {
+        problems.push_back({at, "must be an object with a \"point\""});
+        continue;
+      }
+      ConditionPoint cp;
+      auto point = point_from_json(entry["point"], library.dims, pointer_append(at, "point"));
+      if (!point) {
+        for (const auto& p : point.error().problems) problems.push_back(p);
+        continue;
+      }
+      cp.point = std::move(point).value();
+      if (entry.contains("phase")) {
+        double z = 0;
+        if (read_number(entry["phase"], pointer_append(at, "phase"), z, problems)) {
+          if (z < 0.0 || z > 1.0)
+            problems.push_back({pointer_append(at, "phase"), "must be in [0, 1]"});
+          else
+            cp.phase = z;
+        }
+      }
+      if (entry.contains("noise")) {
+        double v = 0;
+        if (read_number(entry["noise"], pointer_append(at, "noise"), v, problems)) {
+          if (v < 0.0)
+            problems.push_back({pointer_append(at, "noise"), "must be >= 0 (a variance)"});
+          else
+            cp.point.noise = v;
+        }
+      }
+      points.push_back(std::move(cp));
+    }
+  }
+  if (!problems.empty()) return invalid(request, "invalid condition request", std::move(problems));
+
+  primitives::PrimitivePtr current = primitive;
+  json answers = json::array();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto reach = current->reach(points[i].point, points[i].phase, options);
+    json answer{{"phase", reach.phase}, {"reachable", reach.reachable}};
+    answer["distance"] = std::isfinite(reach.distance) ? json(reach.distance) : json(nullptr);
+    if (reach.worst_dim >= 0 && reach.worst_dim < static_cast<int>(library.dims.size()))
+      answer["worst_dim"] = library.dims[static_cast<std::size_t>(reach.worst_dim)];
+    answers.push_back(std::move(answer));
+    auto next = current->condition(points[i].point, reach.phase);
+    if (!next) {
+      Error e = next.take_error();
+      const std::string where =
+          pointer_append(pointer_append("/points", i), points[i].phase ? "phase" : "point");
+      return invalid(request, "cannot condition on point " + std::to_string(i) + ": " + e.message,
+                     {Problem{where, e.message}});
+    }
+    current = std::move(next).value();
+  }
+  json out{{"points", std::move(answers)}};
+  if (const auto* promp = dynamic_cast<const primitives::ProMP*>(current.get())) {
+    const json form = primitive_to_json(*promp);
+    out["weights"] = json{{"mean", form["mean"]}, {"cov", form["cov"]}};
+  } else {
+    out["primitive"] = primitive_to_json(*current);
+  }
+  out["trajectory"] = trajectory_to_json(current->trajectory(samples), library.dims);
+  return json_response(200, out.dump());
+}
+
+Response handle_learn(const Request& request) {
+  auto parsed = parse_json_body(request.body);
+  if (!parsed) return problem(parsed.error(), request.request_id);
+  const json& body = *parsed;
+  if (!body.is_object())
+    return invalid_at(request, "", "the body must be an object {\"dims\", \"demonstrations\"}");
+  std::vector<Problem> problems;
+
+  // dims: unique non-empty names.
+  std::vector<std::string> dims;
+  const auto dims_it = body.find("dims");
+  if (dims_it == body.end() || !dims_it->is_array() || dims_it->empty()) {
+    problems.push_back({"/dims", "is required: a non-empty array of dimension names"});
+  } else if (dims_it->size() > kMaxLibraryDims) {
+    problems.push_back({"/dims", "more than " + std::to_string(kMaxLibraryDims) + " dimensions (limit)"});
+  } else {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < dims_it->size(); ++i) {
+      const auto& d = (*dims_it)[i];
+      if (!d.is_string() || d.get<std::string>().empty())
+        problems.push_back({pointer_append("/dims", i), "must be a non-empty string"});
+      else if (!seen.insert(d.get<std::string>()).second)
+        problems.push_back(
+            {pointer_append("/dims", i), "duplicate dimension name \"" + d.get<std::string>() + "\""});
+      else
+        dims.push_back(d.get<std::string>());
+    }
+  }
+
+  // type: body, overridden by the query (the CLI's --type).
+  std::string type = "promp";
+  std::string type_where = "/type";
+  if (body.contains("type")) {
+    if (body["type"].is_string())
+      type = body["type"].get<std::string>();
+    else
+      problems.push_back({"/type", "must be \"promp\" or \"dmp\""});
+  }
+  if (auto q = request.query.find("type"); q != request.query.end()) {
+    type = q->second;
+    type_where = "?type";
+  }
+  if (type != "promp" && type != "dmp")
+    problems.push_back({type_where, "must be \"promp\" or \"dmp\", not \"" + type + "\""});
+
+  primitives::LearnOptions options;
+  if (body.contains("basis")) {
+    const auto& b = body["basis"];
+    if (!b.is_object()) {
+      problems.push_back({"/basis", "must be an object {\"n\", \"overlap\"?}"});
+    } else {
+      if (b.contains("n")) {
+        const auto& n = b["n"];
+        if (!n.is_number_integer() || n.get<long long>() < 1 ||
+            n.get<long long>() > primitives::kMaxBasisFunctions)
+          problems.push_back({"/basis/n", "must be an integer between 1 and " +
+                                              std::to_string(primitives::kMaxBasisFunctions)});
+        else
+          options.basis.n = n.get<int>();
+      }
+      if (b.contains("overlap")) {
+        double o = 0;
+        if (read_number(b["overlap"], "/basis/overlap", o, problems)) {
+          if (o > 0.0 && o < 1.0)
+            options.basis.overlap = o;
+          else
+            problems.push_back({"/basis/overlap", "must be in (0, 1)"});
+        }
+      }
+    }
+  }
+  if (auto q = request.query.find("n"); q != request.query.end()) {
+    char* end = nullptr;
+    const long n = std::strtol(q->second.c_str(), &end, 10);
+    if (q->second.empty() || *end != '\0' || n < 1 || n > primitives::kMaxBasisFunctions)
+      problems.push_back(
+          {"?n", "must be an integer between 1 and " + std::to_string(primitives::kMaxBasisFunctions)});
+    else
+      options.basis.n = static_cast<int>(n);
+  }
+  if (!dims.empty() &&
+      static_cast<long long>(options.basis.n) * static_cast<long long>(dims.size()) > primitives::kMaxWeights)
+    problems.push_back(
+        {"/basis/n", "n * dims exceeds the limit of " + std::to_string(primitives::kMaxWeights)});
+
+  std::vector<primitives::Demonstration> demos;
+  const auto demos_it = body.find("demonstrations");
+  if (demos_it == body.end() || !demos_it->is_array() || demos_it->empty()) {
+    problems.push_back({"/demonstrations", "is required: a non-empty array of {\"time\"?, \"points\"}"});
+  } else if (demos_it->size() > static_cast<std::size_t>(primitives::kMaxDemonstrations)) {
+    problems.push_back({"/demonstrations", "more than " + std::to_string(primitives::kMaxDemonstrations) +
+                                               " demonstrations (limit)"});
+  } else if (!dims.empty()) {
+    const auto d = static_cast<Eigen::Index>(dims.size());
+    for (std::size_t i = 0; i < demos_it->size(); ++i) {
+      const auto& entry = (*demos_it)[i];
+      const std::string at = pointer_append("/demonstrations", i);
+      if (!entry.is_object() || !entry.contains("points") || !entry["points"].is_array()) {
+        problems.push_back({at, "must be an object with \"points\": [[..], ..]"});
+        continue;
+      }
+      const auto& pts = entry["points"];
+      if (pts.size() < 2) {
+        problems.push_back({pointer_append(at, "points"), "a demonstration needs at least 2 samples"});
+        continue;
+      }
+      primitives::Demonstration demo;
+      if (!read_matrix(pts, pointer_append(at, "points"), static_cast<Eigen::Index>(pts.size()), d,
+                       demo.points, problems))
+        continue;
+      if (entry.contains("time")) {
+        const std::string tp = pointer_append(at, "time");
+        if (!read_vector(entry["time"], tp, static_cast<Eigen::Index>(pts.size()), demo.time, problems))
+          continue;
+        bool increasing = true;
+        for (Eigen::Index k = 1; k < demo.time.size() && increasing; ++k)
+          if (!(demo.time[k] > demo.time[k - 1])) {
+            problems.push_back(
+                {pointer_append(tp, static_cast<std::size_t>(k)), "time must increase strictly"});
+            increasing = false;
+          }
+        if (!increasing) continue;
+      }
+      demos.push_back(std::move(demo));
+    }
+  }
+  if (!problems.empty()) return invalid(request, "invalid demonstrations", std::move(problems));
+
+  const int d = static_cast<int>(dims.size());
+  if (type == "dmp") {
+    auto dmp = primitives::learn_dmp(demos, d, options);
+    if (!dmp) return problem(dmp.error(), request.request_id);
+    return json_response(200, primitive_to_json(**dmp).dump());
+  }
+  auto promp = primitives::learn_promp(demos, d, options);
+  if (!promp) return problem(promp.error(), request.request_id);
+  return json_response(200, primitive_to_json(**promp).dump());
+}
+
+}  // namespace mpseq::api

@@ -1,0 +1,83 @@
+#include "engine/primitives/learning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+namespace mpseq::primitives {
+
+Eigen::VectorXd demonstration_phases(const Demonstration& demo) {
+  const Eigen::Index t = demo.points.rows();
+  if (demo.time.size() == 0) return Eigen::VectorXd::LinSpaced(t, 0.0, 1.0);
+  const double t0 = demo.time[0], span = demo.time[t - 1] - demo.time[0];
+  Eigen::VectorXd z = (demo.time.array() - t0) / span;
+  z[t - 1] = 1.0;  // exactly, whatever the rounding of the division
+  return z;
+}
+
+Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int dims) {
+  const auto at = [](std::size_t i, const std::string& field) {
+    return "/demonstrations/" + std::to_string(i) + (field.empty() ? "" : "/" + field);
+  };
+  if (dims < 1) return Error::at("/dims", "at least one dimension is needed");
+  if (demos.empty()) return Error::at("/demonstrations", "at least one demonstration is needed");
+  if (demos.size() > static_cast<std::size_t>(kMaxDemonstrations))
+    return Error{ErrorCode::limit_exceeded,
+                 "more than " + std::to_string(kMaxDemonstrations) + " demonstrations",
+                 {Problem{"/demonstrations", "too many demonstrations"}}};
+  for (std::size_t i = 0; i < demos.size(); ++i) {
+    const auto& d = demos[i];
+    if (d.points.rows() < 2) return Error::at(at(i, "points"), "a demonstration needs at least 2 samples");
+    if (d.points.cols() != dims) return Error::at(at(i, "points"), "every sample must give every dimension");
+    if (!d.points.allFinite()) return Error::at(at(i, "points"), "samples must be finite");
+    if (d.time.size() == 0) continue;
+    if (d.time.size() != d.points.rows()) return Error::at(at(i, "time"), "needs one stamp per sample");
+    if (!d.time.allFinite()) return Error::at(at(i, "time"), "stamps must be finite");
+    for (Eigen::Index k = 1; k < d.time.size(); ++k)
+      if (!(d.time[k] > d.time[k - 1]))
+        return Error::at(at(i, "time/" + std::to_string(k)), "time must increase strictly");
+  }
+  return {};
+}
+
+Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<Demonstration>& demos, int dims,
+                                                   const LearnOptions& options) {
+  if (auto ok = check_demonstrations(demos, dims); !ok) return ok.error();
+  const int n = options.basis.n;
+  if (n < 1 || n > kMaxBasisFunctions)
+    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
+  if (static_cast<long long>(n) * dims > kMaxWeights)
+    return Error::at("/basis/n", "n * dims exceeds the limit of " + std::to_string(kMaxWeights));
+  const Eigen::Index size = static_cast<Eigen::Index>(n) * dims;
+  const auto m = static_cast<Eigen::Index>(demos.size());
+
+  Eigen::MatrixXd weights(size, m);  // one column per demonstration
+  Eigen::VectorXd squared_residual = Eigen::VectorXd::Zero(dims);
+  double samples = 0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const auto& demo = demos[static_cast<std::size_t>(k)];
+    const Eigen::MatrixXd phi = options.basis.matrix(demonstration_phases(demo));
+    Eigen::MatrixXd gram = phi.transpose() * phi;
+    const double lambda = options.ridge * gram.trace() / n + 1e-12;
+    gram.diagonal().array() += lambda;
+    const Eigen::LLT<Eigen::MatrixXd> llt(gram);
+    const Eigen::MatrixXd w = llt.solve(phi.transpose() * demo.points);  // n x dims
+    for (int d = 0; d < dims; ++d) weights.col(k).segment(static_cast<Eigen::Index>(d) * n, n) = w.col(d);
+    squared_residual += (demo.points - phi * w).colwise().squaredNorm().transpose();
+    samples += static_cast<double>(demo.points.rows());
+  }
+  Eigen::VectorXd mean = weights.rowwise().mean();
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(size, size);
+  if (m > 1) {
+    const Eigen::MatrixXd centred = weights.colwise() - mean;
+    cov.noalias() = centred * centred.transpose() / static_cast<double>(m - 1);
+  }
+  const double lambda_w = options.cov_regulariser * std::max(1.0, cov.trace() / static_cast<double>(size));
+  cov.diagonal().array() += lambda_w;
+  Eigen::VectorXd noise = (squared_residual / samples).cwiseMax(options.noise_floor);
+  return ProMP::create(options.basis, dims, std::move(mean), std::move(cov), std::move(noise));
+}
+
+}  // namespace mpseq::primitives
