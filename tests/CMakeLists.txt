@@ -26,3 +26,19 @@ if(MPSEQ_BUILD_SERVER)
     add_dependencies(mpseq_e2e_tests mpseq)
   endif()
 endif()
+
+# CTest label `concurrency` (the TSan run of scripts/sanitize.sh: ctest -L concurrency): every test of
+# the suites that run threads throughout (server, e2e), and any test elsewhere whose name says it
+# exercises threads. gtest_discover_tests names tests only at test time, so the labels are set by a
+# script ctest includes after the discovered tests (it reads each suite's <target>_TESTS list).
+set(mpseq_concurrency_labels ${CMAKE_CURRENT_BINARY_DIR}/concurrency_labels.cmake)
+file(WRITE ${mpseq_concurrency_labels} [=[
+foreach(suite core grammar primitives evaluation tasks api server e2e)
+  foreach(test IN LISTS mpseq_${suite}_tests_TESTS)
+    if(suite STREQUAL "server" OR suite STREQUAL "e2e" OR test MATCHES "Thread|Concurren|Parallel|Race")
+      set_tests_properties("${test}" PROPERTIES LABELS "${suite};concurrency")
+    endif()
+  endforeach()
+endforeach()
+]=])
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${mpseq_concurrency_labels})

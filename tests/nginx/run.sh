@@ -90,6 +90,31 @@ check "upload through the proxy twice: one content id" equals "$id2" "$id1"
 check "the id is stored on replica A" equals "$(code "http://127.0.0.1:$A_PORT/v1/grammars/$id1")" 200
 check "the id is stored on replica B" equals "$(code "http://127.0.0.1:$B_PORT/v1/grammars/$id1")" 200
 
+# Stores of their own: something only replica A has is still found through the proxy, because a
+# 404 on a read by id is asked of the next replica (docker/nginx.conf).
+jq '.grammar | .name = "only-on-a"' "$WORK/sequence.json" >"$WORK/grammar_a.json"
+only_a=$(curl -s -H 'Content-Type: application/json' --data-binary @"$WORK/grammar_a.json" \
+              "http://127.0.0.1:$A_PORT/v1/grammars" | jq -r .id)
+check "a grammar uploaded to A alone is not on B" equals "$(code "http://127.0.0.1:$B_PORT/v1/grammars/$only_a")" 404
+statuses=""
+for i in $(seq 1 6); do statuses+="$(code "$P/v1/grammars/$only_a") "; done
+check "GET by id through the proxy finds it every time" equals "$(tr ' ' '\n' <<<"$statuses" | grep -c '^200$')" 6
+# A sentence of the paper's grammar (4), which examples/tictactoe ships.
+first_terminals='["pick_near", "close", "place_left", "open", "home"]'
+statuses=""
+for i in $(seq 1 6); do
+  statuses+="$(code -H 'Content-Type: application/json' -d "{\"sequence\": $first_terminals}" \
+                    "$P/v1/grammars/$only_a/parse") "
+done
+check "POST parse on it through the proxy answers every time" equals "$(tr ' ' '\n' <<<"$statuses" | grep -c '^200$')" 6
+location=$(curl -s -D - -o /dev/null -H 'Content-Type: application/json' --data-binary @"$WORK/seq_4.json" \
+                "$P/v1/sequences" | tr -d '\r' | awk -F': ' 'tolower($1) == "location" {print $2}')
+statuses=""
+for i in $(seq 1 6); do statuses+="$(code "$P$location") "; done
+check "a stored sequence result is found through the proxy every time ($location)" \
+  equals "$(tr ' ' '\n' <<<"$statuses" | grep -c '^200$')" 6
+check "an id no replica has: 404" equals "$(code "$P/v1/grammars/$(printf '0%.0s' $(seq 1 64))")" 404
+
 # The proxy's limits answer before a replica sees the request.
 head -c $((9 << 20)) /dev/zero | tr '\0' ' ' >"$WORK/big.json"
 check "body over 8 MiB: 413 from nginx" equals \
