@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
 done
 
 # What the gates need beyond scripts/setup.sh's packages.
-PACKAGES=(clang nginx sqlite3 jq curl python3 wrk)
+PACKAGES=(clang nginx sqlite3 jq curl python3)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
