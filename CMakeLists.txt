@@ -39,6 +39,7 @@ include(cmake/mpseq_helpers.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(api)
+add_subdirectory(tools)
 if(MPSEQ_BUILD_SERVER)
   find_package(CLI11 REQUIRED)
   find_package(spdlog REQUIRED)

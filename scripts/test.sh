@@ -3,4 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
+tests/browser/setup.sh  # chromium and playwright-core for the browser_ui test
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

@@ -26,6 +26,7 @@ if(MPSEQ_BUILD_SERVER)
     add_dependencies(mpseq_e2e_tests mpseq)
   endif()
 endif()
+add_subdirectory(browser)
 
 # CTest label `concurrency` (the TSan run of scripts/sanitize.sh: ctest -L concurrency): every test of
 # the suites that run threads throughout (server, e2e), and any test elsewhere whose name says it

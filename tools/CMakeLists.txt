@@ -1,0 +1,2 @@
+# Project tools: small programs that produce files the repository ships.
+add_subdirectory(tictactoe_demos)
