@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -53,8 +54,10 @@ bool usable_probability(double p) {
 
 // Termination probabilities q_A = Σ_r p_r Π_{B ∈ rhs(r)} q_B: the least fixed point, reached by
 // iterating from 0. Below 1 means a derivation from A runs forever with probability 1 − q_A.
-std::unordered_map<std::string, double> termination_probabilities(const GrammarSpec& spec,
-                                                                  const Index& index) {
+// Nothing when the iteration has not settled (near-critical grammars converge slowly, and those
+// end with probability 1).
+std::optional<std::unordered_map<std::string, double>> termination_probabilities(const GrammarSpec& spec,
+                                                                                 const Index& index) {
   std::unordered_map<std::string, double> q;
   for (const auto& a : index.lhs_order) q[a] = 0.0;
   std::size_t size = 1;
@@ -76,9 +79,9 @@ std::unordered_map<std::string, double> termination_probabilities(const GrammarS
       change = std::max(change, std::abs(total - q[a]));
       q[a] = total;
     }
-    if (change < 1e-12) break;
+    if (change < 1e-12) return q;
   }
-  return q;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -212,7 +215,8 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
       if (productive.count(a)) continue;
       for (std::size_t r : index.rules_of.at(a)) {
         const auto& rule = spec.rules[r];
-        if (!usable_probability(rule.p) || rule.rhs.empty()) continue;
+        // Rules of probability 0 never apply; invalid probabilities are reported already.
+        if (rule.p == 0.0 || rule.rhs.empty()) continue;
         bool ok = std::all_of(rule.rhs.begin(), rule.rhs.end(), [&](const std::string& s) {
           return !index.has_rules(s) || productive.count(s);
         });
@@ -241,11 +245,13 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
 
   // Consistency: a productive grammar can still be improper (S -> S S (0.9) | a (0.1) ends with
   // probability 1/9), and then sampling mostly runs into its depth bound.
-  if (productive.size() == index.lhs_order.size()) {
+  const bool sound =
+      std::none_of(out.begin(), out.end(), [](const Finding& f) { return f.severity == Severity::blocking; });
+  if (sound) {
     const auto q = termination_probabilities(spec, index);
-    for (const auto& s : start) {
-      auto it = q.find(s);
-      if (it != q.end() && it->second < 0.99)
+    for (const auto& s : q ? start : std::vector<std::string>{}) {
+      auto it = q->find(s);
+      if (it != q->end() && it->second < 0.99)
         advisory(spec.where_start.empty() ? spec.rules[index.rules_of.at(s).front()].where : spec.where_start,
                  "a derivation from start symbol " + quoted(s) + " ends only with probability " +
                      number(it->second) + ": recursive rules are too likely, so most samples never finish");
