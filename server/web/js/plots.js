@@ -4,12 +4,18 @@ import {clear, fmt, h, s, stepColour} from './dom.js';
 
 const W = 640, H = 150, LEFT = 52, RIGHT = 10, TOP = 22, BOTTOM = 22;
 
-function dimsOf(sequence) {
-  for (const st of sequence.steps || []) if (st.trajectory && st.trajectory.mean) return Object.keys(st.trajectory.mean);
+// The dimensions in the library's order when known (x, y, z, gripper), else as the answer lists them.
+function dimsOf(sequence, order) {
+  for (const st of sequence.steps || []) {
+    if (!st.trajectory || !st.trajectory.mean) continue;
+    const keys = Object.keys(st.trajectory.mean);
+    const known = (order || []).filter((d) => keys.includes(d));
+    return known.concat(keys.filter((d) => !known.includes(d)));
+  }
   return [];
 }
 
-export function renderPlots(container, sequence, {k = 2} = {}) {
+export function renderPlots(container, sequence, {k = 2, dims} = {}) {
   clear(container);
   const steps = (sequence.steps || []).filter((st) => st.trajectory && st.trajectory.phase);
   if (!steps.length) {
@@ -17,7 +23,7 @@ export function renderPlots(container, sequence, {k = 2} = {}) {
     return;
   }
   const n = sequence.steps.length;
-  for (const dim of dimsOf(sequence)) {
+  for (const dim of dimsOf(sequence, dims || ['x', 'y', 'z', 'gripper'])) {
     let lo = Infinity, hi = -Infinity;
     sequence.steps.forEach((st) => {
       const t = st.trajectory;

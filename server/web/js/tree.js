@@ -4,7 +4,7 @@
 // symbol marked with why.
 import {clear, fmt, h, s, stepColour} from './dom.js';
 
-const SLOT = 128;    // horizontal room per leaf
+const MIN_SLOT = 128;  // horizontal room per leaf, widened for long labels
 const LEVEL = 78;    // vertical distance between depths
 const NODE_H = 40;
 
@@ -31,6 +31,14 @@ export function treeOfSequence(sequence) {
   return sequence.tree ? visit(sequence.tree, 0) : null;
 }
 
+// "stone 4 · 3.1 σ": the keyword and label tested, and the miss where it was the closest one.
+function failureAttributes(f, symbol) {
+  const closest = (f.primitive || f.terminal) === symbol;
+  const what = [f.keyword ? `${f.keyword} ${f.label ?? f.index ?? ''}`.trim() : null,
+    closest && Number.isFinite(f.distance) && f.distance > 0 ? `${fmt(f.distance, 1)} σ` : null].filter(Boolean);
+  return what.length ? [what.join(' · ')] : [];
+}
+
 // The failing paths of an unsolvable answer merged into one tree; failing symbols carry messages.
 export function treeOfFailures(answer) {
   const failures = (answer.failures || []).filter((f) => Array.isArray(f.symbol_path) && f.symbol_path.length);
@@ -47,13 +55,21 @@ export function treeOfFailures(answer) {
       }
       node = next;
     }
+    // The same check failed for several primitives (pick_near and pick_far): one failing node each.
+    const others = [f.terminal, ...(f.primitives || [])].filter((p) => p && p !== node.symbol);
+    const parent = f.symbol_path.length > 1 ? findPath(root, f.symbol_path.slice(0, -1)) : null;
+    if (parent) {
+      for (const p of new Set(others)) {
+        if (parent.children.some((c) => c.symbol === p)) continue;
+        parent.children.push({symbol: p, depth: parent.depth + 1, children: [], terminal: true, failures: [f], failed: true,
+          source: f, attributes: failureAttributes(f, p)});
+      }
+    }
     node.failures.push(f);
     node.failed = true;
     node.source = f;
     if (f.terminal && f.terminal === node.symbol) node.terminal = true;
-    const what = [f.keyword ? `${f.keyword} ${f.label ?? f.index ?? ''}`.trim() : null,
-      Number.isFinite(f.distance) && f.distance > 0 ? `${fmt(f.distance, 1)} σ` : null].filter(Boolean);
-    node.attributes = [what.join(' · ')].filter(Boolean);
+    node.attributes = failureAttributes(f, node.symbol);
   }
   const mark = (n) => {
     n.terminal = n.terminal || n.children.length === 0;
@@ -63,7 +79,33 @@ export function treeOfFailures(answer) {
   return root;
 }
 
+function findPath(root, path) {
+  let node = root;
+  if (node.symbol !== path[0]) return null;
+  for (const symbol of path.slice(1)) {
+    node = node.children.find((c) => c.symbol === symbol);
+    if (!node) return null;
+  }
+  return node;
+}
+
+function labelsOf(n) {
+  const lines = [n.symbol];
+  if (n.terminal && n.attributes && n.attributes.length) lines.push(n.attributes.join(', '));
+  if (!n.terminal && typeof n.p === 'number' && n.p < 1) lines.push(`p ${fmt(n.p, 2)}`);
+  return lines;
+}
+
+let SLOT = MIN_SLOT;
+
 function layout(root) {
+  let widest = 0;
+  const measure = (n) => {
+    widest = Math.max(widest, ...labelsOf(n).map((l, i) => textWidth(l, i ? 12 : 14) + 26));
+    n.children.forEach(measure);
+  };
+  measure(root);
+  SLOT = Math.max(MIN_SLOT, Math.min(260, widest));
   let next = 0;
   let depth = 0;
   const place = (n) => {
@@ -93,8 +135,10 @@ export function renderTree(container, root, {onSelect, caption} = {}) {
     return;
   }
   const size = layout(root);
+  // Scales down to the container, but not below 60 % (then it scrolls sideways in its own box).
   const svg = s('svg', {viewBox: `0 0 ${size.width} ${size.height}`, class: 'tree', role: 'img',
-    'aria-label': caption || 'parse tree', width: size.width, height: size.height});
+    'aria-label': caption || 'parse tree',
+    style: `width:100%;max-width:${size.width}px;min-width:${Math.round(size.width * 0.6)}px`});
   const edges = s('g', {class: 'edges'});
   const nodes = s('g', {class: 'nodes'});
   svg.append(edges, nodes);
@@ -105,9 +149,7 @@ export function renderTree(container, root, {onSelect, caption} = {}) {
         class: c.failed ? 'edge failed' : 'edge'}));
       draw(c);
     }
-    const lines = [n.symbol];
-    if (n.terminal && n.attributes && n.attributes.length) lines.push(n.attributes.join(', '));
-    if (!n.terminal && typeof n.p === 'number' && n.p < 1) lines.push(`p ${fmt(n.p, 2)}`);
+    const lines = labelsOf(n);
     const width = Math.min(SLOT - 8, Math.max(64, ...lines.map((l, i) => textWidth(l, i ? 12 : 14) + 18)));
     const classes = ['node', n.terminal ? 'terminal' : 'nonterminal'];
     if (n.failed) classes.push('failed');
@@ -150,7 +192,7 @@ export function nodeDetails(n) {
   }
   if (n.step) {
     const st = n.step;
-    if (st.primitive) add('primitive', st.primitive);
+    if (st.primitive && !('primitive' in source)) add('primitive', st.primitive);
     if (st.start) add('start', h('code', {text: JSON.stringify(st.start)}));
     if (st.end) add('end', h('code', {text: JSON.stringify(st.end)}));
     for (const c of st.consumed || [])
