@@ -2,3 +2,17 @@
 mpseq_module(mpseq_api ${CMAKE_CURRENT_SOURCE_DIR})
 mpseq_link(mpseq_api mpseq_engine nlohmann_json::nlohmann_json)
 mpseq_include(mpseq_api ${VALIJSON_INCLUDE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# schemas/*.json compiled into the binary (api/schema_registry.hpp) by schemas/embed.cmake.
+file(GLOB mpseq_schema_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/*.json)
+set(mpseq_schema_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_data.cpp)
+add_custom_command(OUTPUT ${mpseq_schema_cpp}
+                   COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas -DOUT=${mpseq_schema_cpp}
+                           -P ${PROJECT_SOURCE_DIR}/schemas/embed.cmake
+                   DEPENDS ${mpseq_schema_files} ${PROJECT_SOURCE_DIR}/schemas/embed.cmake
+                   COMMENT "Embedding JSON schemas")
+target_sources(mpseq_api PRIVATE ${mpseq_schema_cpp})
+
+# Content ids are SHA-256 (api/resource_handlers.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(mpseq_api PUBLIC OpenSSL::Crypto)

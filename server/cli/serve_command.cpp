@@ -1,15 +1,17 @@
-// Placeholder until the serve subcommand lands; it says so and fails.
-#include <iostream>
+// `mpseq serve`: the HTTP service (server/serve.cpp) with its options (server/config.cpp).
+#include <memory>
 
 #include "server/cli/commands.hpp"
+#include "server/config.hpp"
+#include "server/serve.hpp"
 
 namespace mpseq::cli {
 
 void add_serve(CLI::App& app, int& status) {
-  app.add_subcommand("serve", "(not built yet)")->callback([&status] {
-    std::cerr << "error: 'serve' is not implemented yet\n";
-    status = 1;
-  });
+  auto config = std::make_shared<server::ServerConfig>();
+  auto* command = app.add_subcommand("serve", "the HTTP service (API.md), with the SQLite store in --data-dir");
+  server::add_serve_options(*command, *config);
+  command->callback([config, &status] { status = server::serve(*config); });
 }
 
 }  // namespace mpseq::cli

@@ -1,0 +1,49 @@
+#pragma once
+// Everything `mpseq serve` can be told, by flag or by MPSEQ_* environment variable (flags win).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/expected.hpp"
+
+namespace mpseq::server {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port (printed in the "listening" log line)
+  std::string data_dir = "./data";
+  std::vector<std::string> preload;  // directories of grammars and libraries uploaded at start
+  std::string web_dir;               // static web UI; default: the source tree's server/web
+
+  // Evaluation pool (CPU work) and cpp-httplib's connection threads (blocking I/O). See
+  // server/http/http_server.cpp for why these numbers.
+  int threads = 0;            // evaluation threads; 0: the number of cores
+  int queue = 0;              // evaluations waiting beyond the running ones; 0: 4 x threads
+  int http_threads = 64;      // connection threads
+  int read_timeout_s = 5;
+  int write_timeout_s = 5;
+  int keep_alive_timeout_s = 5;
+  int keep_alive_max = 1000;  // requests per connection before it is closed
+  std::size_t max_body_bytes = 8u << 20;
+  int deadline_ms = 30000;    // per evaluation; a request's own deadline_ms is capped to it
+  int drain_timeout_s = 30;   // SIGTERM: how long in-flight work may take before it is cancelled
+  std::size_t max_sequences = 10000;  // stored sequence results kept (oldest dropped)
+
+  std::string api_token;       // never printed; prefer MPSEQ_API_TOKEN or a file (ps shows flags)
+  std::string api_token_file;
+  bool auth_reads = false;     // also require the token for GET
+  std::vector<std::string> cors_origins;  // allow-list; empty: CORS off
+  std::string log_level = "info";
+};
+
+// Adds the options of `serve` to `command`, bound to `config`.
+void add_serve_options(CLI::App& command, ServerConfig& config);
+// After parsing: reads the token file, fills defaults (threads, queue, web_dir), checks ranges.
+Expected<void> finalize(ServerConfig& config);
+// The configuration as printed at start: the token redacted.
+nlohmann::json describe(const ServerConfig& config);
+
+}  // namespace mpseq::server

@@ -1,0 +1,53 @@
+#pragma once
+// Path templates ("/v1/grammars/{id}/parse", "/v1/schemas/{name}.json") to handlers, per method.
+// The template is also the route's label in metrics and logs, so cardinality stays bounded.
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/http/http_message.hpp"
+
+namespace mpseq::server {
+
+struct RouteMatch;
+using RouteHandler = std::function<HttpResponse(const HttpRequest&, const RouteMatch&)>;
+
+struct Route {
+  Route(std::string method_, std::string pattern_, RouteHandler handler_, std::vector<std::string> body_types_ = {},
+        std::string schema_ = {}, bool public_read_ = false)
+      : method(std::move(method_)),
+        pattern(std::move(pattern_)),
+        handler(std::move(handler_)),
+        body_types(std::move(body_types_)),
+        schema(std::move(schema_)),
+        public_read(public_read_) {}
+  std::string method;
+  std::string pattern;
+  RouteHandler handler;
+  std::vector<std::string> body_types;  // accepted request media types; empty: no body
+  std::string schema;                   // JSON Schema of the body ("grammar.json"), or empty
+  bool public_read = false;             // never needs a token (health, UI, schemas)
+};
+
+struct RouteMatch {
+  const Route* route = nullptr;
+  std::map<std::string, std::string> params;
+  std::string request_id;  // set by the service before the handler runs
+};
+
+class Router {
+ public:
+  void add(Route route);
+  // The route for method and path (HEAD matches GET), or nothing; `allowed` gets the methods the
+  // path has when it exists under another method.
+  std::optional<RouteMatch> match(const std::string& method, const std::string& path,
+                                  std::vector<std::string>* allowed = nullptr) const;
+  const std::vector<Route>& routes() const { return routes_; }
+
+ private:
+  std::vector<Route> routes_;
+};
+
+}  // namespace mpseq::server

@@ -1,0 +1,512 @@
+#include "server/http/service.hpp"
+
+#include <future>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_body.hpp"
+#include "api/problem.hpp"
+#include "api/resource_handlers.hpp"
+#include "api/schema_registry.hpp"
+#include "api/schema_validation.hpp"
+#include "server/http/request_id.hpp"
+#include "server/http/request_screen.hpp"
+#include "server/logging.hpp"
+
+#include "api/grammar_handlers.hpp"
+#include "api/primitive_handlers.hpp"
+#include "api/sequence_handler.hpp"
+#include "api/tictactoe_handlers.hpp"
+
+namespace mpseq::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+const std::vector<std::string> kJson = {"application/json"};
+
+HttpResponse unavailable(const std::string& detail, const std::string& request_id, int retry_after = 1) {
+  auto r = api::problem(503, "Service Unavailable", detail, {}, request_id);
+  r.headers.emplace_back("Retry-After", std::to_string(retry_after));
+  return r;
+}
+
+HttpResponse plain_json(int status, const json& body) { return api::json_response(status, body.dump()); }
+
+bool is_write(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
+
+std::string outcome_of(const HttpResponse& r) {
+  if (r.status == 503) return "rejected";
+  if (r.status == 499) return "cancelled";
+  if (r.status >= 500) return "error";
+  if (r.status >= 400) return "invalid";
+  const auto body = json::parse(r.body, nullptr, false);
+  if (body.is_object() && body.contains("status") && body["status"].is_string()) return body["status"];
+  return "ok";
+}
+
+// A sequence request as the handler should see it: no "wait" (an HTTP matter), and a deadline no
+// longer than the server's.
+std::string prepare_sequence_body(json body, int deadline_ms) {
+  body.erase("wait");
+  auto& options = body["options"];
+  if (!options.is_object()) options = json::object();
+  if (!options.contains("deadline_ms") || !options["deadline_ms"].is_number() ||
+      options["deadline_ms"].get<double>() > deadline_ms)
+    options["deadline_ms"] = deadline_ms;
+  return body.dump();
+}
+
+}  // namespace
+
+Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& pool, JobRegistry& jobs)
+    : config_(config),
+      metrics_(metrics),
+      pool_(pool),
+      jobs_(jobs),
+      auth_(config.api_token),
+      cors_(config.cors_origins),
+      static_files_(config.web_dir) {
+  add_routes();
+}
+
+api::Request Service::to_api(const HttpRequest& request, const RouteMatch& match, const std::string& request_id) const {
+  api::Request r;
+  r.body = request.body.empty() && match.route && !match.route->schema.empty() ? "{}" : request.body;
+  r.content_type = request.header("content-type").value_or("application/json");
+  r.accept = request.header("accept").value_or("application/json");
+  r.params = match.params;
+  r.query = request.query;
+  r.request_id = request_id;
+  for (const auto& [name, value] : request.headers)
+    if (name != "authorization" && !r.headers.count(name)) r.headers[name] = value;
+  return r;
+}
+
+void Service::add_routes() {
+  using api::ResourceKind;
+  auto& r = router_;
+  const auto get = [](std::string pattern, RouteHandler h, bool public_read = false) {
+    return Route{"GET", std::move(pattern), std::move(h), {}, "", public_read};
+  };
+
+  r.add(get("/healthz", [](const HttpRequest&, const RouteMatch&) { return plain_json(200, {{"status", "ok"}}); },
+            true));
+  r.add(get("/readyz",
+            [this](const HttpRequest&, const RouteMatch& m) {
+              switch (readiness_.load()) {
+                case Readiness::ready: return plain_json(200, {{"status", "ready"}});
+                case Readiness::starting: return unavailable("starting", m.request_id);
+                case Readiness::draining: break;
+              }
+              return unavailable("draining", m.request_id, 5);
+            },
+            true));
+  r.add(get("/metrics", [this](const HttpRequest&, const RouteMatch&) {
+    if (store_) {
+      metrics_.set_resources("grammar", static_cast<double>(store_->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
+      metrics_.set_resources("library", static_cast<double>(store_->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
+    }
+    metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
+    HttpResponse res;
+    res.status = 200;
+    res.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    res.body = metrics_.serialize();
+    return res;
+  }));
+  r.add(get("/openapi.json",
+            [](const HttpRequest&, const RouteMatch&) {
+              const auto doc = api::embedded_schema("openapi.json");
+              HttpResponse res;
+              res.status = doc ? 200 : 404;
+              res.body = doc ? std::string(*doc) : "{}";
+              return res;
+            },
+            true));
+  r.add(get("/v1/schemas/{name}.json",
+            [](const HttpRequest&, const RouteMatch& m) {
+              const auto name = m.params.at("name");
+              const auto doc = name == "openapi" ? std::nullopt : api::embedded_schema(name + ".json");
+              if (!doc)
+                return api::problem(404, "Not Found", "no schema named " + name, {Problem{"", "unknown schema"}});
+              HttpResponse res;
+              res.status = 200;
+              res.content_type = "application/schema+json";
+              res.body = std::string(*doc);
+              return res;
+            },
+            true));
+
+  for (const auto kind : {ResourceKind::grammar, ResourceKind::library}) {
+    const std::string base = api::collection_path(kind);
+    std::vector<std::string> types = kJson;
+    if (kind == ResourceKind::grammar) types.push_back("text/plain");
+    r.add(Route{"POST", base,
+                [this, kind](const HttpRequest& req, const RouteMatch& m) {
+                  const auto rid = m.request_id;
+                  return api::handle_upload(*store_, kind, to_api(req, m, rid));
+                },
+                types});
+    r.add(get(base, [this, kind](const HttpRequest& req, const RouteMatch& m) {
+      return api::handle_list(*store_, kind, to_api(req, m, m.request_id));
+    }));
+    r.add(get(base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
+      return api::handle_get(*store_, kind, to_api(req, m, m.request_id));
+    }));
+    r.add(Route{"DELETE", base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
+                  return api::handle_delete(*store_, kind, to_api(req, m, m.request_id));
+                }});
+  }
+
+  // Operations on a stored grammar or library run on the evaluation pool.
+  const auto grammar_operation = [this](std::string kind) {
+    return [this, kind](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+      const auto rid = m.request_id;
+      auto stored = store_->find(ResourceKind::grammar, m.params.at("id"));
+      if (!stored)
+        return api::problem(404, "Not Found", "no grammar with id or name '" + m.params.at("id") + "'",
+                            {Problem{"", "unknown grammar"}}, rid);
+      auto request = to_api(req, m, rid);
+      auto grammar = stored->grammar;
+      return evaluate(req, kind, rid, [kind, grammar, request](const api::Context&) {
+        return kind == "parse" ? api::handle_parse(*grammar, request) : api::handle_sample(*grammar, request);
+      });
+    };
+  };
+  r.add(Route{"POST", "/v1/grammars/{id}/parse", grammar_operation("parse"), kJson, "parse_request.json"});
+  r.add(Route{"POST", "/v1/grammars/{id}/sample", grammar_operation("sample"), kJson, "sample_request.json"});
+
+  r.add(Route{"POST", "/v1/libraries/learn",
+              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+                const auto rid = m.request_id;
+                auto request = to_api(req, m, rid);
+                return evaluate(req, "learn", rid, [request](const api::Context&) { return api::handle_learn(request); });
+              },
+              kJson, "demonstrations.json"});
+  r.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
+              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+                const auto rid = m.request_id;
+                auto stored = store_->find(ResourceKind::library, m.params.at("id"));
+                if (!stored)
+                  return api::problem(404, "Not Found", "no library with id or name '" + m.params.at("id") + "'",
+                                      {Problem{"", "unknown library"}}, rid);
+                auto request = to_api(req, m, rid);
+                auto library = stored->library;
+                return evaluate(req, "condition", rid, [library, request](const api::Context&) {
+                  return api::handle_condition(*library, request);
+                });
+              },
+              kJson, "condition_request.json"});
+
+  r.add(Route{"POST", "/v1/sequences",
+              [this](const HttpRequest& req, const RouteMatch& m) {
+                return post_sequence(req, m, m.request_id);
+              },
+              kJson, "sequence_request.json"});
+  r.add(get("/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
+    return get_sequence(m, m.request_id);
+  }));
+  r.add(Route{"DELETE", "/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
+                return delete_sequence(m, m.request_id);
+              }});
+
+  r.add(get("/v1/tictactoe/layout", [](const HttpRequest&, const RouteMatch& m) -> HttpResponse {
+    const auto rid = m.request_id;
+    api::Request request;
+    request.request_id = rid;
+    request.params = m.params;
+    return api::handle_tictactoe_layout(request);
+  }));
+  r.add(Route{"POST", "/v1/tictactoe/move",
+              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+                const auto rid = m.request_id;
+                auto request = to_api(req, m, rid);
+                return evaluate(req, "tictactoe", rid, [request](const api::Context& context) {
+                  return api::handle_tictactoe_move(request, context);
+                });
+              },
+              kJson, "tictactoe_move_request.json"});
+}
+
+HttpResponse Service::evaluate(const HttpRequest& request, const std::string& kind, const std::string& request_id,
+                               std::function<api::Response(const api::Context&)> work) {
+  struct Task {
+    std::atomic<bool> cancel{false};
+    std::atomic<std::uint64_t> progress{0};
+    std::promise<api::Response> done;
+  };
+  auto task = std::make_shared<Task>();
+  auto future = task->done.get_future();
+  api::ResourceStore* store = store_;
+  const auto submitted = pool_.try_submit([task, work = std::move(work), store, request_id] {
+    api::Context context{store, &task->cancel, &task->progress};
+    try {
+      task->done.set_value(work(context));
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::err, "evaluation threw", {{"request_id", request_id}, {"what", e.what()}});
+      task->done.set_value(api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, request_id));
+    } catch (...) {
+      task->done.set_value(api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, request_id));
+    }
+  });
+  if (!submitted) {
+    metrics_.observe_evaluation(kind, "rejected", 0.0);
+    return unavailable("the evaluation queue is full; retry shortly", request_id);
+  }
+  const auto start = Clock::now();
+  // The handler's own deadline (a sequence's deadline_ms, capped) normally ends it first; this
+  // is the backstop, with a grace for the handler to notice and answer.
+  const auto deadline = start + std::chrono::milliseconds(config_.deadline_ms) + std::chrono::milliseconds(1000);
+  bool deadline_hit = false;
+  bool client_gone = false;
+  while (future.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
+    if (task->cancel) continue;
+    if (request.client_gone && request.client_gone()) client_gone = true;
+    else if (Clock::now() > deadline) deadline_hit = true;
+    if (client_gone || deadline_hit || cancel_all_) task->cancel = true;
+  }
+  auto response = future.get();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (client_gone) {
+    metrics_.observe_evaluation(kind, "cancelled", seconds);
+    return api::problem(499, "Client Closed Request", "the client went away", {}, request_id);
+  }
+  if (deadline_hit && (response.status == 499 || response.status >= 500)) {
+    metrics_.observe_evaluation(kind, "deadline", seconds);
+    return api::problem(422, "Unprocessable Content",
+                        "the evaluation did not finish within the server's deadline of " +
+                            std::to_string(config_.deadline_ms) + " ms",
+                        {Problem{"", "deadline exceeded"}}, request_id);
+  }
+  metrics_.observe_evaluation(kind, outcome_of(response), seconds);
+  return response;
+}
+
+HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
+  auto body = json::parse(req.body.empty() ? std::string("{}") : req.body, nullptr, false);
+  const bool wait = !(body.is_object() && body.contains("wait") && body["wait"].is_boolean() && !body["wait"].get<bool>());
+  auto request = to_api(req, m, rid);
+  request.body = prepare_sequence_body(std::move(body), config_.deadline_ms);
+  const auto id = random_hex(16);
+  const std::string location = "/v1/sequences/" + id;
+  api::ResourceStore* store = store_;
+
+  // The finished body: the handler's answer with our id (or, for a failure, the problem).
+  auto finish_body = [id](const api::Response& r, bool cancelled, std::uint64_t progress) {
+    if (r.status >= 200 && r.status < 300) {
+      auto j = json::parse(r.body, nullptr, false);
+      if (j.is_object()) {
+        j["id"] = id;
+        return j.dump();
+      }
+    }
+    if (cancelled)
+      return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
+    return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
+  };
+
+  if (wait) {
+    auto response = evaluate(req, "sequence", rid, [request](const api::Context& context) {
+      return api::handle_sequence(request, context);
+    });
+    if (response.status < 200 || response.status >= 300) return response;
+    response.body = finish_body(response, false, 0);
+    if (auto stored = store->put_sequence(id, response.body); !stored)
+      log_event(spdlog::level::err, "cannot store a sequence", {{"request_id", rid}, {"error", stored.error().message}});
+    response.status = 201;
+    response.headers.emplace_back("Location", location);
+    return response;
+  }
+
+  auto job = jobs_.create(id);
+  const auto submitted = pool_.try_submit([this, job, request, store, finish_body, rid] {
+    job->state = Job::State::running;
+    const auto start = Clock::now();
+    api::Context context{store, &job->cancel, &job->progress};
+    api::Response r;
+    try {
+      r = api::handle_sequence(request, context);
+    } catch (...) {
+      r = api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, rid);
+    }
+    const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
+    const auto body = finish_body(r, cancelled, job->progress.load());
+    if (auto stored = store->put_sequence(job->id, body); !stored)
+      log_event(spdlog::level::err, "cannot store a sequence", {{"request_id", rid}, {"error", stored.error().message}});
+    metrics_.observe_evaluation("sequence", cancelled ? "cancelled" : outcome_of(r),
+                                std::chrono::duration<double>(Clock::now() - start).count());
+    job->state = Job::State::finished;
+    jobs_.remove(job->id);
+  });
+  if (!submitted) {
+    jobs_.remove(id);
+    metrics_.observe_evaluation("sequence", "rejected", 0.0);
+    return unavailable("the evaluation queue is full; retry shortly", rid);
+  }
+  auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", {{"evaluations", 0}}}});
+  response.headers.emplace_back("Location", location);
+  return response;
+}
+
+HttpResponse Service::get_sequence(const RouteMatch& m, const std::string& rid) {
+  const auto& id = m.params.at("id");
+  if (auto job = jobs_.find(id); job && job->state != Job::State::finished) {
+    const char* state = job->state == Job::State::queued ? "queued" : "running";
+    auto r = plain_json(200, {{"id", id}, {"status", job->cancel ? "cancelling" : state},
+                              {"progress", {{"evaluations", job->progress.load()}}}});
+    r.headers.emplace_back("Retry-After", "1");
+    r.headers.emplace_back("Cache-Control", "no-store");
+    return r;
+  }
+  if (auto body = store_->sequence(id)) return api::json_response(200, *body);
+  return api::problem(404, "Not Found", "no sequence with id '" + id + "'", {Problem{"", "unknown sequence"}}, rid);
+}
+
+HttpResponse Service::delete_sequence(const RouteMatch& m, const std::string& rid) {
+  const auto& id = m.params.at("id");
+  if (auto job = jobs_.find(id); job && job->state != Job::State::finished) {
+    job->cancel = true;
+    return plain_json(202, {{"id", id}, {"status", "cancelling"}});
+  }
+  auto removed = store_->remove_sequence(id);
+  if (!removed) return api::problem(removed.error(), rid);
+  if (!*removed)
+    return api::problem(404, "Not Found", "no sequence with id '" + id + "'", {Problem{"", "unknown sequence"}}, rid);
+  HttpResponse r;
+  r.status = 204;
+  r.content_type.clear();
+  return r;
+}
+
+std::optional<HttpResponse> Service::check_head(const HttpRequest& head, const std::string& rid,
+                                                std::string& route_label) const {
+  if (auto rejection = screen_head(head, config_.max_body_bytes)) {
+    auto r = api::problem(rejection->status, rejection->title, rejection->detail,
+                          {Problem{rejection->where, rejection->detail}}, rid);
+    r.headers.emplace_back("Connection", "close");
+    return r;
+  }
+  if (head.method == "OPTIONS") return std::nullopt;
+  std::vector<std::string> allowed;
+  const auto match = router_.match(head.method, head.path, &allowed);
+  if (!match) return std::nullopt;  // 404/405/static: answered by dispatch, nothing to read
+  const Route& route = *match->route;
+  route_label = route.pattern;
+  if (readiness_ == Readiness::starting && !route.public_read)
+    return unavailable("the service is starting", rid);
+  if (readiness_ == Readiness::draining && is_write(head.method))
+    return unavailable("the service is shutting down", rid, 5);
+  if (auth_.configured() && !route.public_read && (is_write(head.method) || config_.auth_reads) &&
+      !auth_.accepts(head.header("authorization"))) {
+    auto r = api::problem(401, "Unauthorized", "this request needs Authorization: Bearer <token>", {}, rid);
+    r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"mpseq\"");
+    return r;
+  }
+  if (declared_length(head) > 0) {
+    if (route.body_types.empty())
+      return api::problem(400, "Bad Request", head.method + " " + route.pattern + " takes no body", {}, rid);
+    const auto media = media_type(head.header("content-type").value_or(""));
+    if (std::find(route.body_types.begin(), route.body_types.end(), media) == route.body_types.end()) {
+      std::string accepted;
+      for (const auto& t : route.body_types) accepted += (accepted.empty() ? "" : ", ") + t;
+      auto r = api::problem(415, "Unsupported Media Type", route.pattern + " takes " + accepted,
+                            {Problem{"/headers/content-type", "expected " + accepted}}, rid);
+      r.headers.emplace_back("Accept-Post", accepted);
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<HttpResponse> Service::screen(const HttpRequest& head) {
+  const auto start = Clock::now();
+  const auto rid = request_id_for(head.header("x-request-id"));
+  std::string label = "<unmatched>";
+  auto refused = check_head(head, rid, label);
+  if (refused) finish(head, *refused, rid, label, start);
+  return refused;
+}
+
+HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, std::string& label) {
+  if (auto refused = check_head(req, rid, label)) return *refused;
+  std::vector<std::string> allowed;
+  auto match = router_.match(req.method, req.path, &allowed);
+  if (match) match->request_id = rid;
+  if (req.method == "OPTIONS") {
+    label = "OPTIONS";
+    if (!match && allowed.empty() && !static_files_.serve(req.path))
+      return api::problem(404, "Not Found", "no route for " + req.path, {}, rid);
+    return cors_.preflight(req, allowed.empty() ? std::vector<std::string>{"GET"} : allowed, rid);
+  }
+  if (!match) {
+    if (!allowed.empty()) {
+      std::string allow;
+      for (const auto& a : allowed) allow += (allow.empty() ? "" : ", ") + a + (a == "GET" ? ", HEAD" : "");
+      auto r = api::problem(405, "Method Not Allowed", req.method + " is not allowed on " + req.path, {}, rid);
+      r.headers.emplace_back("Allow", allow);
+      return r;
+    }
+    if ((req.method == "GET" || req.method == "HEAD") && !req.path.starts_with("/v1/")) {
+      if (auto file = static_files_.serve(req.path)) {
+        label = "<static>";
+        return *file;
+      }
+    }
+    return api::problem(404, "Not Found", "no route for " + req.method + " " + req.path, {}, rid);
+  }
+  const Route& route = *match->route;
+  if (!store_ && !route.public_read) return unavailable("the service is starting", rid);
+  if (!route.schema.empty()) {
+    auto body = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+    if (!body) {
+      const auto& e = body.error();
+      return api::problem(e.code == ErrorCode::limit_exceeded ? 413 : 400,
+                          e.code == ErrorCode::limit_exceeded ? "Content Too Large" : "Bad Request", e.message,
+                          e.problems, rid);
+    }
+    if (auto valid = api::validate_against_schema(route.schema, *body); !valid) return api::problem(valid.error(), rid);
+  }
+  return route.handler(req, *match);
+}
+
+void Service::finish(const HttpRequest& req, HttpResponse& res, const std::string& rid, const std::string& label,
+                     Clock::time_point start) {
+  res.headers.emplace_back("X-Request-Id", rid);
+  res.headers.emplace_back("X-Content-Type-Options", "nosniff");
+  cors_.decorate(req, res);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  metrics_.observe_request(label, req.method, res.status, seconds);
+  const auto level = res.status >= 500 ? spdlog::level::err : spdlog::level::info;
+  log_event(level, "request",
+            {{"request_id", rid},
+             {"method", req.method},
+             {"route", label},
+             {"status", res.status},
+             {"duration_ms", seconds * 1000.0},
+             {"remote", req.remote_addr}});
+}
+
+HttpResponse Service::handle(const HttpRequest& request) {
+  const auto start = Clock::now();
+  ++in_flight_;
+  metrics_.requests_in_flight().Increment();
+  const auto rid = request_id_for(request.header("x-request-id"));
+  std::string label = "<unmatched>";
+  HttpResponse response;
+  try {
+    response = dispatch(request, rid, label);
+  } catch (const std::exception& e) {
+    log_event(spdlog::level::err, "handler threw", {{"request_id", rid}, {"route", label}, {"what", e.what()}});
+    response = api::problem(500, "Internal Server Error", "the request failed unexpectedly", {}, rid);
+  } catch (...) {
+    response = api::problem(500, "Internal Server Error", "the request failed unexpectedly", {}, rid);
+  }
+  finish(request, response, rid, label, start);
+  metrics_.requests_in_flight().Decrement();
+  --in_flight_;
+  return response;
+}
+
+}  // namespace mpseq::server

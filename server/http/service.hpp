@@ -1,0 +1,81 @@
+#pragma once
+// The HTTP service without sockets: routing, screening, auth, CORS, schema validation, the
+// evaluation pool, jobs, metrics and request logs around the api/ handlers. cpp-httplib (see
+// http_server.hpp) only moves bytes to and from it, so all of this is tested in-process.
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "api/resource_store.hpp"
+#include "server/config.hpp"
+#include "server/http/auth.hpp"
+#include "server/http/cors.hpp"
+#include "server/http/http_message.hpp"
+#include "server/http/router.hpp"
+#include "server/http/static_files.hpp"
+#include "server/jobs/evaluation_pool.hpp"
+#include "server/jobs/job_registry.hpp"
+#include "server/metrics.hpp"
+
+namespace mpseq::server {
+
+enum class Readiness { starting, ready, draining };
+
+class Service {
+ public:
+  Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& pool, JobRegistry& jobs);
+
+  // The store is attached once it is open; until then (and while draining) /readyz answers 503.
+  void attach_store(api::ResourceStore* store) { store_ = store; }
+  void set_readiness(Readiness r) { readiness_ = r; }
+  Readiness readiness() const { return readiness_; }
+
+  // Before the body is read: transport rules, route, state, auth and Content-Type. A response when
+  // the request is refused (already logged and counted); nothing when it may proceed.
+  std::optional<HttpResponse> screen(const HttpRequest& head);
+  // The whole exchange. Every response carries X-Request-Id; errors are problem+json.
+  HttpResponse handle(const HttpRequest& request);
+
+  // Requests being handled plus unfinished jobs: what a drain waits for.
+  std::size_t in_flight() const { return in_flight_.load() + jobs_.active(); }
+  const Router& router() const { return router_; }
+  // Stop every running evaluation (the drain deadline passed).
+  void cancel_all() { cancel_all_ = true; jobs_.cancel_all(); }
+
+ private:
+  struct Outcome;
+  void add_routes();
+  std::optional<HttpResponse> check_head(const HttpRequest& head, const std::string& request_id,
+                                         std::string& route_label) const;
+  HttpResponse dispatch(const HttpRequest& request, const std::string& request_id, std::string& route_label);
+  void finish(const HttpRequest& request, HttpResponse& response, const std::string& request_id,
+              const std::string& route_label, std::chrono::steady_clock::time_point start);
+  api::Request to_api(const HttpRequest& request, const RouteMatch& match, const std::string& request_id) const;
+
+  // Runs `work` on the evaluation pool and waits, cancelling it when the client goes away or
+  // the deadline passes. 503 + Retry-After when the queue is full.
+  HttpResponse evaluate(const HttpRequest& request, const std::string& kind, const std::string& request_id,
+                        std::function<api::Response(const api::Context&)> work);
+
+  HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
+  HttpResponse get_sequence(const RouteMatch& match, const std::string& request_id);
+  HttpResponse delete_sequence(const RouteMatch& match, const std::string& request_id);
+
+  const ServerConfig& config_;
+  Metrics& metrics_;
+  EvaluationPool& pool_;
+  JobRegistry& jobs_;
+  api::ResourceStore* store_ = nullptr;
+  TokenAuth auth_;
+  CorsPolicy cors_;
+  StaticFiles static_files_;
+  Router router_;
+  std::atomic<Readiness> readiness_{Readiness::starting};
+  std::atomic<std::size_t> in_flight_{0};
+  std::atomic<bool> cancel_all_{false};
+};
+
+}  // namespace mpseq::server

@@ -1,0 +1,72 @@
+#include "server/metrics.hpp"
+
+#include <prometheus/text_serializer.h>
+
+namespace mpseq::server {
+namespace {
+
+const prometheus::Histogram::BucketBoundaries& latency_buckets() {
+  static const prometheus::Histogram::BucketBoundaries b{0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
+                                                         0.1,    0.25,  0.5,    1,     2.5,  5,     10};
+  return b;
+}
+
+}  // namespace
+
+Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  requests_ = &prometheus::BuildCounter()
+                   .Name("mpseq_http_requests_total")
+                   .Help("HTTP requests by route template, method and status")
+                   .Register(*registry_);
+  latency_ = &prometheus::BuildHistogram()
+                  .Name("mpseq_http_request_duration_seconds")
+                  .Help("HTTP request latency by route template")
+                  .Register(*registry_);
+  evaluations_ = &prometheus::BuildCounter()
+                      .Name("mpseq_evaluations_total")
+                      .Help("Evaluations by kind and outcome")
+                      .Register(*registry_);
+  evaluation_seconds_ = &prometheus::BuildHistogram()
+                             .Name("mpseq_evaluation_duration_seconds")
+                             .Help("Time an evaluation ran on the pool")
+                             .Register(*registry_);
+  resources_ = &prometheus::BuildGauge().Name("mpseq_resources").Help("Stored resources by kind").Register(*registry_);
+  auto& gauges = prometheus::BuildGauge()
+                     .Name("mpseq_evaluation_queue_depth")
+                     .Help("Evaluations waiting for a pool thread")
+                     .Register(*registry_);
+  queue_depth_ = &gauges.Add({});
+  running_ = &prometheus::BuildGauge()
+                  .Name("mpseq_evaluations_running")
+                  .Help("Evaluations running on the pool")
+                  .Register(*registry_)
+                  .Add({});
+  in_flight_ = &prometheus::BuildGauge()
+                    .Name("mpseq_http_requests_in_flight")
+                    .Help("Requests being handled")
+                    .Register(*registry_)
+                    .Add({});
+  jobs_ = &prometheus::BuildGauge()
+               .Name("mpseq_jobs_active")
+               .Help("Asynchronous sequence jobs not finished")
+               .Register(*registry_)
+               .Add({});
+}
+
+void Metrics::observe_request(const std::string& route, const std::string& method, int status, double seconds) {
+  requests_->Add({{"route", route}, {"method", method}, {"status", std::to_string(status)}}).Increment();
+  latency_->Add({{"route", route}}, latency_buckets()).Observe(seconds);
+}
+
+void Metrics::observe_evaluation(const std::string& kind, const std::string& outcome, double seconds) {
+  evaluations_->Add({{"kind", kind}, {"outcome", outcome}}).Increment();
+  evaluation_seconds_->Add({{"kind", kind}}, latency_buckets()).Observe(seconds);
+}
+
+void Metrics::set_resources(const std::string& kind, double count) { resources_->Add({{"kind", kind}}).Set(count); }
+
+std::string Metrics::serialize() const {
+  return prometheus::TextSerializer().Serialize(registry_->Collect());
+}
+
+}  // namespace mpseq::server

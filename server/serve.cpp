@@ -1,0 +1,152 @@
+#include "server/serve.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "api/resource_handlers.hpp"
+#include "api/schema_validation.hpp"
+#include "server/http/http_server.hpp"
+#include "server/http/service.hpp"
+#include "server/jobs/evaluation_pool.hpp"
+#include "server/jobs/job_registry.hpp"
+#include "server/logging.hpp"
+#include "server/metrics.hpp"
+#include "server/store/sqlite_store.hpp"
+
+namespace mpseq::server {
+namespace {
+
+using nlohmann::json;
+
+std::optional<api::ResourceKind> preload_kind(const std::filesystem::path& file) {
+  const auto name = file.filename().string();
+  const auto ext = file.extension().string();
+  if (ext == ".txt" || ext == ".grammar") return api::ResourceKind::grammar;
+  if (ext == ".json" && name.starts_with("grammar")) return api::ResourceKind::grammar;
+  if (ext == ".json" && name.starts_with("library")) return api::ResourceKind::library;
+  return std::nullopt;
+}
+
+// Uploads every grammar (*.txt, *.grammar, grammar*.json) and library (library*.json) of `dir`.
+void preload(api::ResourceStore& store, const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  if (ec) {
+    log_event(spdlog::level::err, "preload directory unreadable", {{"dir", dir}, {"error", ec.message()}});
+    return;
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    const auto kind = preload_kind(file);
+    if (!kind) continue;
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    api::Request request;
+    request.body = text.str();
+    request.content_type = file.extension() == ".json" ? "application/json" : "text/plain";
+    auto record = api::prepare_resource(*kind, request);
+    if (!record) {
+      json problems = json::array();
+      for (const auto& p : record.error().problems) problems.push_back({{"where", p.where}, {"message", p.message}});
+      log_event(spdlog::level::err, "preload failed",
+                {{"file", file.string()}, {"error", record.error().message}, {"problems", problems}});
+      continue;
+    }
+    auto outcome = store.put(std::move(*record));
+    if (!outcome) {
+      log_event(spdlog::level::err, "preload failed", {{"file", file.string()}, {"error", outcome.error().message}});
+      continue;
+    }
+    log_event(spdlog::level::info, "preloaded",
+              {{"file", file.string()}, {"kind", api::to_string(*kind)}, {"id", outcome->resource->id},
+               {"name", outcome->resource->name}, {"created", outcome->created}});
+  }
+}
+
+}  // namespace
+
+int serve(ServerConfig config) {
+  if (auto ok = finalize(config); !ok) {
+    std::cerr << "error: " << ok.error().message << '\n';
+    return 2;
+  }
+  set_log_level(config.log_level);
+  log_event(spdlog::level::info, "config", {{"config", describe(config)}});
+  if (auto ok = api::check_embedded_schemas(); !ok) {
+    log_event(spdlog::level::critical, "schemas broken", {{"error", ok.error().message}});
+    return 1;
+  }
+
+  // Signals are taken by one thread with sigwait; every other thread (created below) inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);
+
+  Metrics metrics;
+  EvaluationPool pool(static_cast<std::size_t>(config.threads), static_cast<std::size_t>(config.queue),
+                      [&metrics](std::size_t queued, std::size_t running) {
+                        metrics.queue_depth().Set(static_cast<double>(queued));
+                        metrics.evaluations_running().Set(static_cast<double>(running));
+                      });
+  JobRegistry jobs;
+  Service service(config, metrics, pool, jobs);
+  HttpServer http(service, config);
+  auto port = http.bind();
+  if (!port) {
+    log_event(spdlog::level::critical, "cannot listen", {{"error", port.error().message}});
+    return 1;
+  }
+  log_event(spdlog::level::info, "listening", {{"host", config.host}, {"port", *port}});
+  std::thread listener([&http] { http.run(); });
+
+  StoreLoadReport report;
+  auto store = SqliteStore::open(config.data_dir, config.max_sequences, &report);
+  if (!store) {
+    log_event(spdlog::level::critical, "cannot open the store", {{"error", store.error().message}});
+    http.stop();
+    listener.join();
+    return 1;
+  }
+  log_event(spdlog::level::info, "store opened",
+            {{"data_dir", config.data_dir}, {"grammars", report.grammars}, {"libraries", report.libraries},
+             {"sequences", report.sequences}, {"skipped", report.skipped}});
+  for (const auto& dir : config.preload) preload(**store, dir);
+  service.attach_store(store->get());
+  service.set_readiness(Readiness::ready);
+  log_event(spdlog::level::info, "ready", {{"port", *port}});
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  log_event(spdlog::level::info, "draining", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"}});
+  service.set_readiness(Readiness::draining);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.drain_timeout_s);
+  while (service.in_flight() > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (service.in_flight() > 0) {
+    log_event(spdlog::level::warn, "drain deadline passed; cancelling", {{"in_flight", service.in_flight()}});
+    service.cancel_all();
+    const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (service.in_flight() > 0 && std::chrono::steady_clock::now() < grace)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  http.stop();
+  listener.join();
+  pool.shutdown();
+  (*store)->close();
+  log_event(spdlog::level::info, "stopped", {});
+  return 0;
+}
+
+}  // namespace mpseq::server
