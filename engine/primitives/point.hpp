@@ -9,9 +9,9 @@
 namespace mpseq::primitives {
 
 struct Point {
-  std::vector<int> dims;          // which dimensions are given, ascending
-  Eigen::VectorXd values;         // one value per given dimension
-  std::optional<double> noise;    // the point's own observation variance, if any
+  std::vector<int> dims;        // which dimensions are given, ascending
+  Eigen::VectorXd values;       // one value per given dimension
+  std::optional<double> noise;  // the point's own observation variance, if any
 
   std::size_t size() const { return dims.size(); }
 };

@@ -26,7 +26,7 @@ struct Reach {
   double phase = 0.0;
   double distance = 0.0;
   bool reachable = false;
-  int worst_dim = -1;   // per-dimension metric: the dimension with the largest |z|
+  int worst_dim = -1;  // per-dimension metric: the dimension with the largest |z|
 };
 
 // Mean and standard deviation per dimension at each phase.

@@ -39,17 +39,23 @@ Expected<std::shared_ptr<const ProMP>> ProMP::create(GaussianBasis basis, int di
 }
 
 Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
+  return marginal(given, phase, false);
+}
+
+Gaussian ProMP::marginal(const std::vector<int>& given, double phase, bool diagonal_only) const {
   const int n = basis_.n;
   const Eigen::VectorXd phi = basis_.activations(phase);
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
-  Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd(m, m)};
+  Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
+  Eigen::VectorXd block_phi(n);  // reused: this runs ~120 times per most-likely-phase search
   for (Eigen::Index j = 0; j < m; ++j) {
     const int dj = given[static_cast<std::size_t>(j)];
     g.mean[j] = phi.dot(mean_.segment(static_cast<Eigen::Index>(dj) * n, n));
-    for (Eigen::Index k = 0; k <= j; ++k) {
+    for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
       const int dk = given[static_cast<std::size_t>(k)];
-      const double c = phi.dot(
-          cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi);
+      block_phi.noalias() =
+          cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
+      const double c = phi.dot(block_phi);
       g.cov(j, k) = c;
       g.cov(k, j) = c;
     }
@@ -72,7 +78,8 @@ Reach ProMP::reach(const Point& p, std::optional<double> phase, const ReachOptio
     return bad;
   }
   auto at = [&](double z) {
-    const Gaussian g = marginal(p.dims, z);
+    // The per-dimension metric reads only variances: skip the cross-covariances.
+    const Gaussian g = marginal(p.dims, z, options.metric == Metric::per_dimension);
     Reach r = distance_from(p, g.mean, g.cov, options);
     r.phase = z;
     return r;

@@ -33,6 +33,8 @@ class ProMP final : public Primitive {
   Expected<std::shared_ptr<const ProMP>> condition_promp(const Point& p, double phase) const;
   // Mean and covariance (noise included) of the given dimensions only, in the point's order.
   Gaussian marginal(const std::vector<int>& given, double phase) const;
+  // The same with only the variances filled in (off-diagonal entries 0) when `diagonal_only`.
+  Gaussian marginal(const std::vector<int>& given, double phase, bool diagonal_only) const;
 
   const GaussianBasis& basis() const { return basis_; }
   const Eigen::VectorXd& mean() const { return mean_; }

@@ -10,6 +10,7 @@ namespace mpseq::primitives {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPhaseTolerance = 1e-7;  // far below any phase difference that matters to a robot
 
 // |diff| / sigma, with a zero-variance dimension at distance 0 when hit exactly and infinite otherwise.
 double standardised(double diff, double variance) {
@@ -83,7 +84,7 @@ Reach most_likely_phase(const std::function<Reach(double)>& at) {
   const double g = (std::sqrt(5.0) - 1.0) / 2.0;
   double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
   Reach ra = at(a), rb = at(b);
-  for (int it = 0; it < 40 && hi - lo > 1e-10; ++it) {
+  for (int it = 0; it < 40 && hi - lo > kPhaseTolerance; ++it) {
     if (ra.distance <= rb.distance) {
       hi = b;
       b = a;
