@@ -391,6 +391,7 @@ class Chart {
     const Constituent c = constituents_[id];
     if (c.log_in == kNegInf) return;
     if (auto waiting = active_[m].find(c.symbol); waiting != active_[m].end()) {
+      steps_ += waiting->second.size();
       for (std::uint32_t item_id : waiting->second) {
         const Item it = items_[item_id];
         const Rule& rule = g_.rule(it.rule);
@@ -421,11 +422,16 @@ class Chart {
     if (log_vit > item.log_vit) item.log_vit = log_vit, item.prev = prev, item.child = child;
   }
 
-  bool within_budget() const { return items_.size() + constituents_.size() <= options_.max_items; }
+  bool within_budget() const {
+    return items_.size() + constituents_.size() <= options_.max_items && steps_ <= options_.max_steps;
+  }
   Error over_budget() const {
+    const bool items = items_.size() + constituents_.size() > options_.max_items;
     return Error{ErrorCode::limit_exceeded,
-                 "parsing needs more than " + std::to_string(options_.max_items) +
-                     " chart items: the grammar is too ambiguous for a sequence this long",
+                 "parsing needs more than " +
+                     (items ? std::to_string(options_.max_items) + " chart items"
+                            : std::to_string(options_.max_steps) + " steps") +
+                     ": the grammar is too ambiguous for a sequence this long",
                  {Problem{"/sequence", "chart too large"}}};
   }
 
@@ -471,6 +477,7 @@ class Chart {
   std::vector<std::uint32_t> created_;
   std::vector<std::uint32_t> queued_;
   std::uint32_t stamp_ = 0;
+  std::size_t steps_ = 0;
 };
 
 }  // namespace

@@ -30,6 +30,8 @@ inline constexpr std::size_t kMaxSequenceLength = 10'000;  // Viterbi trees stay
 
 struct ParseOptions {
   std::size_t max_items = 20'000'000;  // chart items and constituents; beyond, limit_exceeded
+  std::size_t max_steps =
+      50'000'000;  // item extensions, about a second (the cubic work of ambiguous grammars)
 };
 
 struct BestParse {

@@ -196,6 +196,16 @@ TEST(Parser, MatchesBruteForceOnRandomGrammars) {
   EXPECT_GE(with_cycles, 10);
 }
 
+TEST(Parser, StepBudgetStopsCubicWorkWithAnError) {
+  const Grammar g = make_grammar("S -> S S (0.4) | a (0.6)\n");
+  ParseOptions options;
+  options.max_steps = 100'000;
+  auto r = parse(g, symbols(g, std::vector<std::string>(1000, "a")), options);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::limit_exceeded);
+  EXPECT_NE(r.error().message.find("steps"), std::string::npos);
+}
+
 TEST(Parser, ChartBudgetIsAnError) {
   const Grammar g = make_grammar("S -> S S (0.4) | a (0.6)\n");
   ParseOptions options;
