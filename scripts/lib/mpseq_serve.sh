@@ -98,7 +98,8 @@ mpseq_inline_sequence_body() {
   jq -n --slurpfile g "$tmp/grammar.json" --slurpfile l "$tmp/library.json" --slurpfile lay "$tmp/layout.json" \
     --argjson seed "$seed" '
     {grammar: $g[0], library: $l[0], transition: $lay[0].home, viapoints: [],
-     targets: {stone: [$lay[0].stones[0]], field: [$lay[0].fields[4]]},
+     targets: {stone: [{point: $lay[0].stones[0].point, label: $lay[0].stones[0].label}],
+              field: [{point: $lay[0].fields[4].point, label: $lay[0].fields[4].label}]},
      mode: "sample", n: 1, seed: $seed}' >"$out"
   local status=$?
   rm -rf "$tmp"

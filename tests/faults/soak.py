@@ -95,10 +95,13 @@ def build_cases(port):
     grammar.pop("id", None)
     library.pop("id", None)
 
+    def target(entry):
+        return {"point": entry["point"], "label": entry["label"]}
+
     def sequence(seed, **over):
         body = {"grammar": grammar, "library": library, "transition": layout["home"], "viapoints": [],
-                "targets": {"stone": [layout["stones"][seed % len(layout["stones"])]],
-                            "field": [layout["fields"][seed % 9]]},
+                "targets": {"stone": [target(layout["stones"][seed % len(layout["stones"])])],
+                            "field": [target(layout["fields"][seed % 9])]},
                 "mode": "sample", "n": 1, "seed": seed}
         body.update(over)
         return json.dumps(body).encode()

@@ -111,6 +111,7 @@ location=$(curl -s -D - -o /dev/null -H 'Content-Type: application/json' --data-
                 "$P/v1/sequences" | tr -d '\r' | awk -F': ' 'tolower($1) == "location" {print $2}')
 statuses=""
 for i in $(seq 1 6); do statuses+="$(code "$P$location") "; done
+check "a sequence answer has a Location ($location)" test -n "$location"
 check "a stored sequence result is found through the proxy every time ($location)" \
   equals "$(tr ' ' '\n' <<<"$statuses" | grep -c '^200$')" 6
 check "an id no replica has: 404" equals "$(code "$P/v1/grammars/$(printf '0%.0s' $(seq 1 64))")" 404
@@ -135,9 +136,10 @@ check "nginx drops a REMOTE_ADDR header" equals "$(code -H 'REMOTE_ADDR: 127.0.0
 check "X-Request-Id passed through and echoed" equals \
   "$(curl -s -D - -o /dev/null -H 'X-Request-Id: nginx-test-42' "$P/healthz" | tr -d '\r' |
      awk -F': ' 'tolower($1) == "x-request-id" {print $2}')" "nginx-test-42"
-check "responses compressed for clients that ask" equals \
-  "$(curl -s -D - -o /dev/null -H 'Accept-Encoding: gzip' -H 'Content-Type: application/json' \
-       --data-binary @"$WORK/seq_3.json" "$P/v1/sequences" | tr -d '\r' |
+# nginx's gzip filter compresses 200 (and 403/404) answers only: a stored sequence read back, not
+# the 201 of the POST that made it.
+check "a 200 JSON answer compressed for clients that ask" equals \
+  "$(curl -s -D - -o /dev/null -H 'Accept-Encoding: gzip' "$P$location" | tr -d '\r' |
      awk -F': ' 'tolower($1) == "content-encoding" {print $2}')" "gzip"
 
 # Failover: kill replica A outright; the proxy keeps answering from B.
