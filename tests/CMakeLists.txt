@@ -16,7 +16,7 @@ target_compile_definitions(mpseq_test_support INTERFACE MPSEQ_SOURCE_DIR="${PROJ
 mpseq_test_suite(core mpseq_core)
 mpseq_test_suite(grammar mpseq_grammar mpseq_api)
 mpseq_test_suite(primitives mpseq_primitives mpseq_api)
-mpseq_test_suite(evaluation mpseq_evaluation)
+mpseq_test_suite(evaluation mpseq_evaluation mpseq_api)
 mpseq_test_suite(tasks mpseq_tasks mpseq_api)
 if(MPSEQ_BUILD_SERVER)
   mpseq_test_suite(api mpseq_api)

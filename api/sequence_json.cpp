@@ -1,0 +1,480 @@
+#include "api/sequence_json.hpp"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "api/grammar_json.hpp"
+#include "api/json_body.hpp"
+#include "api/library_json.hpp"
+#include "engine/evaluation/compatibility.hpp"
+#include "engine/evaluation/evaluate.hpp"
+
+namespace mpseq::api {
+
+using nlohmann::json;
+
+namespace {
+
+class Reader {
+ public:
+  std::vector<Problem> problems;
+
+  void add(std::string where, std::string message) {
+    problems.push_back({std::move(where), std::move(message)});
+  }
+
+  // Problems of a nested document, re-rooted under `base` (text locations kept in the message).
+  void nest(const std::string& base, const Error& error) {
+    if (error.problems.empty()) add(base, error.message);
+    for (const auto& p : error.problems) {
+      if (p.where.empty() || p.where[0] == '/')
+        add(base + p.where, p.message);
+      else
+        add(base, p.where + ": " + p.message);
+    }
+  }
+
+  bool number(const json& j, const std::string& where, double& out) {
+    if (!j.is_number()) return fail(where, "must be a number");
+    out = j.get<double>();
+    if (!std::isfinite(out)) return fail(where, "must be a finite number");
+    return true;
+  }
+
+  bool integer(const json& j, const std::string& where, std::uint64_t min, std::uint64_t max,
+               std::uint64_t& out) {
+    if (j.is_number_unsigned()) {
+      out = j.get<std::uint64_t>();
+    } else if (j.is_number_integer()) {
+      if (j.get<std::int64_t>() < 0) return fail(where, "must be at least " + std::to_string(min));
+      out = static_cast<std::uint64_t>(j.get<std::int64_t>());
+    } else {
+      return fail(where, "must be an integer");
+    }
+    if (out < min || out > max)
+      return fail(where, "must be between " + std::to_string(min) + " and " + std::to_string(max));
+    return true;
+  }
+
+  bool fail(const std::string& where, std::string message) {
+    add(where, std::move(message));
+    return false;
+  }
+};
+
+std::shared_ptr<const grammar::Grammar> resolve_grammar(const json& j, const Context& context,
+                                                        Reader& reader) {
+  if (j.is_string()) {
+    const std::string text = j.get<std::string>();
+    if (context.catalog)
+      if (auto stored = context.catalog->grammar(text)) return stored;
+    // Not a stored grammar: a grammar written inline in the notation has rules ("->").
+    if (text.find("->") != std::string::npos || text.find("\xE2\x86\x92") != std::string::npos) {
+      auto loaded = load_grammar(text);
+      if (!loaded) {
+        reader.nest("/grammar", loaded.error());
+        return nullptr;
+      }
+      return std::move(loaded).value();
+    }
+    reader.add("/grammar", "no stored grammar has the id or name '" + text + "'");
+    return nullptr;
+  }
+  if (j.is_object()) {
+    auto loaded = grammar_from_json(j);
+    if (!loaded) {
+      reader.nest("/grammar", loaded.error());
+      return nullptr;
+    }
+    return std::move(loaded).value();
+  }
+  reader.add("/grammar", "must be a grammar's id or name, the grammar in the notation, or its JSON form");
+  return nullptr;
+}
+
+std::shared_ptr<const primitives::Library> resolve_library(const json& j, const Context& context,
+                                                           Reader& reader) {
+  if (j.is_string()) {
+    const std::string name = j.get<std::string>();
+    if (context.catalog)
+      if (auto stored = context.catalog->library(name)) return stored;
+    reader.add("/library", "no stored library has the id or name '" + name + "'");
+    return nullptr;
+  }
+  if (j.is_object()) {
+    auto loaded = library_from_json(j);
+    if (!loaded) {
+      reader.nest("/library", loaded.error());
+      return nullptr;
+    }
+    return std::move(loaded).value();
+  }
+  reader.add("/library", "must be a library's id or name, or the library's JSON form");
+  return nullptr;
+}
+
+bool read_point(const json& j, const primitives::Library& library, const std::string& where,
+                primitives::Point& out, Reader& reader) {
+  auto point = point_from_json(j, library.dims, where);
+  if (!point) {
+    for (const auto& p : point.error().problems) reader.add(p.where, p.message);
+    if (point.error().problems.empty()) reader.add(where, point.error().message);
+    return false;
+  }
+  out = std::move(point).value();
+  return true;
+}
+
+// {"point": {...}, "label": "4", "noise": 1e-6}, or (via-points) a bare point.
+bool read_target(const json& j, const primitives::Library& library, const std::string& where,
+                 bool bare_allowed, evaluation::Target& out, Reader& reader) {
+  if (!j.is_object()) return reader.fail(where, "must be an object {\"point\": {…}, \"label\": …}");
+  const bool labelled = j.contains("point") && j["point"].is_object();
+  if (!labelled) {
+    if (!bare_allowed) return reader.fail(where, "must be an object {\"point\": {…}, \"label\": …}");
+    return read_point(j, library, where, out.point, reader);
+  }
+  bool ok = true;
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "point" && it.key() != "label" && it.key() != "noise")
+      ok = reader.fail(pointer_append(where, it.key()), "unknown member (expected point, label, noise)");
+  ok = read_point(j["point"], library, where + "/point", out.point, reader) && ok;
+  if (j.contains("label")) {
+    if (!j["label"].is_string())
+      ok = reader.fail(where + "/label", "must be a string");
+    else
+      out.label = j["label"].get<std::string>();
+  }
+  if (j.contains("noise")) {
+    double noise = 0;
+    if (reader.number(j["noise"], where + "/noise", noise)) {
+      if (noise <= 0)
+        ok = reader.fail(where + "/noise", "must be a variance > 0");
+      else
+        out.point.noise = noise;
+    } else {
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, Reader& reader) {
+  if (!j.is_object()) {
+    reader.add("/options", "must be an object");
+    return;
+  }
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    const std::string where = "/options/" + key;
+    const json& v = it.value();
+    std::uint64_t u = 0;
+    double d = 0;
+    if (key == "k_sigma") {
+      if (reader.number(v, where, d)) {
+        if (d <= 0)
+          reader.add(where, "must be a number > 0");
+        else
+          o.k_sigma = d;
+      }
+    } else if (key == "metric") {
+      if (v == "per_dimension")
+        o.metric = primitives::Metric::per_dimension;
+      else if (v == "mahalanobis")
+        o.metric = primitives::Metric::mahalanobis;
+      else
+        reader.add(where, "must be \"per_dimension\" or \"mahalanobis\"");
+    } else if (key == "max_depth") {
+      if (reader.integer(v, where, 1, kMaxSequenceDepth, u)) o.max_depth = static_cast<std::uint32_t>(u);
+    } else if (key == "max_evaluations") {
+      if (reader.integer(v, where, 1, 1'000'000'000, u)) o.max_evaluations = u;
+    } else if (key == "deadline_ms") {
+      if (reader.number(v, where, d)) {
+        if (d <= 0 || d > 3'600'000)
+          reader.add(where, "must be a number of milliseconds in (0, 3600000]");
+        else
+          o.deadline_ms = d;
+      }
+    } else if (key == "trajectory_samples") {
+      if (reader.integer(v, where, 0, 10000, u)) o.trajectory_samples = static_cast<int>(u);
+    } else if (key == "condition_on_transition") {
+      if (!v.is_boolean())
+        reader.add(where, "must be true or false");
+      else
+        o.condition_on_transition = v.get<bool>();
+    } else if (key == "report_elapsed") {
+      if (!v.is_boolean())
+        reader.add(where, "must be true or false");
+      else
+        report_elapsed = v.get<bool>();
+    } else {
+      reader.add(where,
+                 "unknown option (known: k_sigma, metric, max_depth, max_evaluations, deadline_ms, "
+                 "trajectory_samples, condition_on_transition, report_elapsed)");
+    }
+  }
+}
+
+json partial_point_to_json(const primitives::Point& p, const std::vector<std::string>& dims) {
+  json out = json::object();
+  for (std::size_t i = 0; i < p.dims.size(); ++i) {
+    const auto d = static_cast<std::size_t>(p.dims[i]);
+    if (d < dims.size()) out[dims[d]] = p.values[static_cast<Eigen::Index>(i)];
+  }
+  return out;
+}
+
+json attributes_to_json(const evaluation::AttributeSummary& s, const SequenceJob& job) {
+  json targets = json::object();
+  for (std::size_t i = 0; i < s.targets_left.size(); ++i)
+    targets[job.request.targets[i].key] = s.targets_left[i];
+  return {{"transition", partial_point_to_json(s.transition, job.library->dims)},
+          {"viapoints", s.viapoints_left},
+          {"targets", std::move(targets)}};
+}
+
+json consumed_to_json(const evaluation::Consumed& c, const std::vector<std::string>& dims) {
+  json out = {{"kind", c.kind == evaluation::Consumed::Kind::target ? "target" : "viapoint"},
+              {"index", c.index},
+              {"point", partial_point_to_json(c.point, dims)},
+              {"phase", c.phase},
+              {"distance", c.distance}};
+  if (c.kind == evaluation::Consumed::Kind::target) out["keyword"] = c.keyword;
+  if (!c.label.empty()) out["label"] = c.label;
+  return out;
+}
+
+json step_to_json(const evaluation::Step& step, const SequenceJob& job) {
+  const auto& dims = job.library->dims;
+  json consumed = json::array();
+  for (const auto& c : step.consumed) consumed.push_back(consumed_to_json(c, dims));
+  json out = {{"terminal", job.grammar->symbol_name(step.terminal)},
+              {"primitive", step.primitive},
+              {"start", point_to_json(step.start, dims)},
+              {"end", point_to_json(step.end, dims)},
+              {"consumed", std::move(consumed)}};
+  if (!step.trajectory.phase.empty()) out["trajectory"] = trajectory_to_json(step.trajectory, dims);
+  return out;
+}
+
+// Nested nodes built bottom-up without recursion: children come after their parent in the flat tree.
+json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& steps, const SequenceJob& job) {
+  const auto& g = *job.grammar;
+  std::vector<json> nodes(seq.tree.size());
+  for (std::size_t i = seq.tree.size(); i-- > 0;) {
+    const auto& n = seq.tree[i];
+    json node = {
+        {"symbol", g.symbol_name(n.symbol)},
+        {"kind", n.terminal ? "terminal" : "nonterminal"},
+        {"p", n.p},
+        {"attributes", {{"in", attributes_to_json(n.in, job)}, {"out", attributes_to_json(n.out, job)}}}};
+    if (n.rule) {
+      node["rule"] = *n.rule;
+      node["alternative"] = g.rule(*n.rule).alternative;
+    }
+    if (n.terminal && n.step >= 0) {
+      const auto& step = steps[static_cast<std::size_t>(n.step)];
+      node["step"] = n.step;
+      node["primitive"] = step["primitive"];
+      node["keywords"] = g.terminal(n.symbol).keywords;
+      node["consumed"] = step["consumed"];
+      node["start"] = step["start"];
+      node["end"] = step["end"];
+    }
+    json children = json::array();
+    for (auto c : n.children) children.push_back(std::move(nodes[c]));
+    node["children"] = std::move(children);
+    nodes[i] = std::move(node);
+  }
+  return nodes.empty() ? json(nullptr) : std::move(nodes[0]);
+}
+
+const char* assertion_name(evaluation::Failure::Assertion a) {
+  using A = evaluation::Failure::Assertion;
+  switch (a) {
+    case A::reachable_target:
+      return "reachable_target";
+    case A::target_present:
+      return "target_present";
+    case A::condition:
+      return "condition";
+    case A::reachable_transition:
+      return "reachable_transition";
+    case A::viapoints_empty:
+      return "viapoints_empty";
+    case A::max_depth:
+      return "max_depth";
+  }
+  return "unknown";
+}
+
+json failure_to_json(const evaluation::Failure& f, const SequenceJob& job) {
+  json out = {{"assert", assertion_name(f.assertion)},
+              {"message", f.message},
+              {"symbol_path", f.symbol_path},
+              {"count", f.count},
+              {"progress", f.progress}};
+  if (!f.terminal.empty()) out["terminal"] = f.terminal;
+  if (!f.primitive.empty()) {
+    out["primitive"] = f.primitive;
+    out["distance"] = std::isfinite(f.distance) ? json(f.distance) : json(nullptr);
+    out["phase"] = f.phase;
+    if (f.dimension >= 0 && static_cast<std::size_t>(f.dimension) < job.library->dims.size())
+      out["dimension"] = job.library->dims[static_cast<std::size_t>(f.dimension)];
+  }
+  if (!f.primitives.empty()) out["primitives"] = f.primitives;
+  if (!f.keyword.empty()) out["keyword"] = f.keyword;
+  if (!f.label.empty()) out["label"] = f.label;
+  if (f.index >= 0) out["index"] = f.index;
+  if (f.point.size() > 0) out["point"] = partial_point_to_json(f.point, job.library->dims);
+  if (!f.after.empty()) out["after"] = f.after;
+  return out;
+}
+
+}  // namespace
+
+Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& context) {
+  Reader reader;
+  if (!body.is_object()) return Error::at("", "a sequence request is a JSON object");
+  static const std::set<std::string> known = {"grammar", "library", "transition", "viapoints",
+                                              "targets", "mode",    "n",          "k",
+                                              "seed",    "options", "start",      "wait"};
+  for (auto it = body.begin(); it != body.end(); ++it)
+    if (!known.count(it.key()))
+      reader.add(pointer_append("", it.key()), "unknown member of a sequence request");
+
+  SequenceJob job;
+  if (!body.contains("grammar"))
+    reader.add("/grammar", "required: the grammar's id or name, or the grammar itself");
+  else
+    job.grammar = resolve_grammar(body["grammar"], context, reader);
+  if (!body.contains("library"))
+    reader.add("/library", "required: the library's id or name, or the library itself");
+  else
+    job.library = resolve_library(body["library"], context, reader);
+
+  evaluation::Request& r = job.request;
+  if (body.contains("mode")) {
+    const json& m = body["mode"];
+    if (m == "sample")
+      r.mode = evaluation::Mode::sample;
+    else if (m == "most_probable")
+      r.mode = evaluation::Mode::most_probable;
+    else if (m == "top_k")
+      r.mode = evaluation::Mode::top_k;
+    else
+      reader.add("/mode", "must be \"sample\", \"most_probable\" or \"top_k\"");
+  }
+  std::uint64_t u = 0;
+  if (body.contains("n") && reader.integer(body["n"], "/n", 1, kMaxSequenceDraws, u))
+    r.n = static_cast<std::uint32_t>(u);
+  if (body.contains("k") && reader.integer(body["k"], "/k", 1, kMaxSequenceDraws, u))
+    r.k = static_cast<std::uint32_t>(u);
+  if (body.contains("seed") &&
+      reader.integer(body["seed"], "/seed", 0, std::numeric_limits<std::uint64_t>::max(), u))
+    r.seed = u;
+  if (body.contains("start")) {
+    if (!body["start"].is_string() || body["start"].get<std::string>().empty())
+      reader.add("/start", "must be the name of a start symbol");
+    else
+      r.start = body["start"].get<std::string>();
+  }
+  if (body.contains("wait") && !body["wait"].is_boolean()) reader.add("/wait", "must be true or false");
+  if (body.contains("options")) read_options(body["options"], r.options, job.report_elapsed, reader);
+
+  // Points need the library's dimensions.
+  if (job.library) {
+    const auto& lib = *job.library;
+    if (body.contains("transition")) read_point(body["transition"], lib, "/transition", r.transition, reader);
+    if (body.contains("viapoints")) {
+      const json& v = body["viapoints"];
+      if (!v.is_array())
+        reader.add("/viapoints", "must be an array of points");
+      else
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          evaluation::Target t;
+          if (read_target(v[i], lib, pointer_append("/viapoints", i), true, t, reader))
+            r.viapoints.push_back(std::move(t));
+        }
+    }
+    if (body.contains("targets")) {
+      const json& t = body["targets"];
+      if (!t.is_object())
+        reader.add("/targets", "must be an object from keyword to a list of {point, label}");
+      else
+        for (auto it = t.begin(); it != t.end(); ++it) {
+          const std::string base = pointer_append("/targets", it.key());
+          evaluation::TargetList list{it.key(), {}};
+          if (!it.value().is_array()) {
+            reader.add(base, "must be an array of {point, label}");
+            continue;
+          }
+          for (std::size_t i = 0; i < it.value().size(); ++i) {
+            evaluation::Target target;
+            if (read_target(it.value()[i], lib, pointer_append(base, i), false, target, reader))
+              list.points.push_back(std::move(target));
+          }
+          r.targets.push_back(std::move(list));
+        }
+    }
+  }
+  if (!reader.problems.empty())
+    return Error::invalid("the sequence request is invalid", std::move(reader.problems));
+
+  // Grammar and library against each other, and the request against both.
+  std::vector<Problem> problems;
+  for (const auto& p : evaluation::check_compatibility(*job.grammar, *job.library)) {
+    if (p.where.empty() || p.where[0] == '/')
+      problems.push_back({"/grammar" + p.where, p.message});
+    else
+      problems.push_back({"/grammar", p.where + ": " + p.message});
+  }
+  for (auto& p : evaluation::check_request(*job.grammar, *job.library, r)) problems.push_back(std::move(p));
+  if (!problems.empty())
+    return Error::invalid("the request does not fit grammar '" + job.grammar->name() + "' and library '" +
+                              job.library->name + "'",
+                          std::move(problems));
+  return job;
+}
+
+json sequence_result_to_json(const evaluation::Result& result, const SequenceJob& job) {
+  json sequences = json::array();
+  for (const auto& seq : result.sequences) {
+    std::vector<json> steps;
+    steps.reserve(seq.steps.size());
+    for (const auto& s : seq.steps) steps.push_back(step_to_json(s, job));
+    json terminals = json::array();
+    for (auto t : seq.terminals) terminals.push_back(job.grammar->symbol_name(t));
+    json tree = tree_to_json(seq, steps, job);
+    sequences.push_back({{"terminals", std::move(terminals)},
+                         {"probability", seq.probability},
+                         {"steps", std::move(steps)},
+                         {"tree", std::move(tree)}});
+  }
+  json stats = {{"evaluations", result.stats.evaluations},
+                {"backtracks", result.stats.backtracks},
+                {"conditionings", result.stats.conditionings},
+                {"derivations", result.stats.derivations},
+                {"deepest", result.stats.deepest}};
+  if (job.report_elapsed) stats["elapsed_ms"] = result.stats.elapsed_ms;
+  json out = {{"status", evaluation::to_string(result.status)},
+              {"seed", job.request.seed},
+              {"sequences", std::move(sequences)},
+              {"stats", std::move(stats)}};
+  if (result.status != evaluation::Status::solved) {
+    out["reason"] = result.reason;
+    json failures = json::array();
+    for (const auto& f : result.failures) failures.push_back(failure_to_json(f, job));
+    out["failures"] = std::move(failures);
+  }
+  if (result.status == evaluation::Status::budget_exhausted)
+    out["bound"] = evaluation::to_string(result.bound);
+  if (job.request.mode == evaluation::Mode::sample) out["draws"] = result.draws_completed;
+  return out;
+}
+
+}  // namespace mpseq::api

@@ -1,0 +1,36 @@
+#pragma once
+// JSON <-> sequencing requests and results (API.md "Sequence request" / "Sequence response").
+// The grammar and library are an id or name resolved through the catalog, or given inline (the
+// grammar as JSON or as a notation string, the library as JSON). Every bad field is a located problem.
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "api/handler.hpp"
+#include "engine/core/expected.hpp"
+#include "engine/evaluation/request.hpp"
+#include "engine/evaluation/result.hpp"
+#include "engine/grammar/grammar.hpp"
+#include "engine/primitives/library.hpp"
+
+namespace mpseq::api {
+
+inline constexpr std::uint32_t kMaxSequenceDraws = 1000;   // n and k, as schemas/sequence_request.json
+inline constexpr std::uint32_t kMaxSequenceDepth = 10000;  // the parse tree is nested JSON that deep
+
+// A request ready to evaluate: its resources resolved and its fields read.
+struct SequenceJob {
+  std::shared_ptr<const grammar::Grammar> grammar;
+  std::shared_ptr<const primitives::Library> library;
+  evaluation::Request request;
+  bool report_elapsed = true;  // options.report_elapsed: false leaves elapsed_ms out (byte-identical output)
+};
+
+// Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").
+Expected<SequenceJob> sequence_job_from_json(const nlohmann::json& body, const Context& context);
+
+// The response body without "id" (the transport adds it): status, seed, sequences, reason,
+// failures and stats.
+nlohmann::json sequence_result_to_json(const evaluation::Result& result, const SequenceJob& job);
+
+}  // namespace mpseq::api

@@ -1,0 +1,214 @@
+// The sequence handler end to end in-process: API.md's request and response shapes, located 422s
+// for every bad field, unsolvable requests as 200 results, byte-identical output for a seed.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "api/library_json.hpp"
+#include "api/sequence_handler.hpp"
+#include "support/pick_and_place.hpp"
+
+namespace mpseq::api {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+json scene_request(double stone_x, double stone_y, double field_x, double field_y) {
+  const auto library = testing::pick_and_place_library();
+  return {{"grammar", std::string(testing::kPickAndPlaceGrammar)},
+          {"library", library_to_json(*library)},
+          {"transition", {{"x", 0.30}, {"y", 0.0}, {"z", 0.30}, {"gripper", 1.0}}},
+          {"viapoints", json::array()},
+          {"targets",
+           {{"stone", {{{"point", {{"x", stone_x}, {"y", stone_y}, {"z", 0.02}}}, {"label", "4"}}}},
+            {"field", {{{"point", {{"x", field_x}, {"y", field_y}, {"z", 0.02}}}, {"label", "7"}}}}}},
+          {"mode", "sample"},
+          {"n", 1},
+          {"seed", 7},
+          {"options",
+           {{"k_sigma", 2.0},
+            {"metric", "per_dimension"},
+            {"max_depth", 64},
+            {"max_evaluations", 100000},
+            {"deadline_ms", 2000},
+            {"trajectory_samples", 50}}}};
+}
+
+Response call(const json& body) {
+  Request r;
+  r.body = body.dump();
+  return handle_sequence(r, Context{});
+}
+
+TEST(SequenceApi, SolvedResponseHasTheApiShape) {
+  const Response response = call(scene_request(0.72, 0.30, 0.50, -0.30));
+  ASSERT_EQ(response.status, 200) << response.body;
+  const json out = json::parse(response.body);
+  EXPECT_FALSE(out.contains("id")) << "the transport adds the id";
+  EXPECT_EQ(out["status"], "solved");
+  EXPECT_EQ(out["seed"], 7);
+  ASSERT_EQ(out["sequences"].size(), 1u);
+  const json& seq = out["sequences"][0];
+  EXPECT_EQ(seq["terminals"], json({"pick_far", "close", "place_right", "open", "home"}));
+  EXPECT_DOUBLE_EQ(seq["probability"].get<double>(), 0.60 * 0.53);
+  ASSERT_EQ(seq["steps"].size(), 5u);
+  const json& pick = seq["steps"][0];
+  EXPECT_EQ(pick["terminal"], "pick_far");
+  EXPECT_EQ(pick["primitive"], "pick_far");
+  EXPECT_EQ(pick["start"].size(), 4u);
+  EXPECT_EQ(pick["end"].size(), 4u);
+  ASSERT_EQ(pick["consumed"].size(), 1u);
+  EXPECT_EQ(pick["consumed"][0]["keyword"], "stone");
+  EXPECT_EQ(pick["consumed"][0]["label"], "4");
+  EXPECT_NEAR(pick["consumed"][0]["point"]["x"].get<double>(), 0.72, 1e-12);
+  EXPECT_GT(pick["consumed"][0]["phase"].get<double>(), 0.5);
+  EXPECT_EQ(pick["trajectory"]["phase"].size(), 50u);
+  EXPECT_EQ(pick["trajectory"]["mean"]["x"].size(), 50u);
+  EXPECT_EQ(pick["trajectory"]["std"]["gripper"].size(), 50u);
+  // The step ends where the next starts.
+  for (const char* d : {"x", "y", "z", "gripper"})
+    EXPECT_NEAR(seq["steps"][1]["start"][d].get<double>(), pick["end"][d].get<double>(), 1e-3);
+
+  const json& tree = seq["tree"];
+  EXPECT_EQ(tree["symbol"], "START");
+  EXPECT_EQ(tree["kind"], "nonterminal");
+  EXPECT_EQ(tree["rule"], 0);
+  EXPECT_EQ(tree["p"], 1.0);
+  EXPECT_EQ(tree["attributes"]["in"]["targets"], json({{"field", 1}, {"stone", 1}}));
+  EXPECT_EQ(tree["attributes"]["out"]["targets"], json({{"field", 0}, {"stone", 0}}));
+  EXPECT_EQ(tree["attributes"]["in"]["viapoints"], 0);
+  const json& move = tree["children"][0];
+  EXPECT_EQ(move["symbol"], "MOVE");
+  EXPECT_EQ(move["alternative"], 1);
+  EXPECT_DOUBLE_EQ(move["p"].get<double>(), 0.60);
+  const json& leaf = move["children"][0];
+  EXPECT_EQ(leaf["kind"], "terminal");
+  EXPECT_EQ(leaf["primitive"], "pick_far");
+  EXPECT_EQ(leaf["keywords"], json({"stone"}));
+  EXPECT_EQ(leaf["consumed"][0]["label"], "4");
+  EXPECT_EQ(leaf["start"], pick["start"]);
+  EXPECT_EQ(leaf["end"], pick["end"]);
+
+  EXPECT_GT(out["stats"]["evaluations"].get<int>(), 0);
+  EXPECT_TRUE(out["stats"].contains("backtracks"));
+  EXPECT_TRUE(out["stats"].contains("conditionings"));
+  EXPECT_TRUE(out["stats"].contains("elapsed_ms"));
+}
+
+TEST(SequenceApi, SameSeedGivesByteIdenticalJson) {
+  json body = scene_request(0.70, 0.30, 0.50, -0.15);
+  body["n"] = 4;
+  body["options"]["report_elapsed"] = false;
+  const Response a = call(body), b = call(body);
+  ASSERT_EQ(a.status, 200);
+  EXPECT_EQ(a.body, b.body);
+  EXPECT_FALSE(json::parse(a.body)["stats"].contains("elapsed_ms"));
+  body["mode"] = "top_k";
+  body["k"] = 3;
+  EXPECT_EQ(call(body).body, call(body).body);
+}
+
+TEST(SequenceApi, UnsolvableIsAResultWithItsReason) {
+  const Response response = call(scene_request(0.70, 0.55, 0.50, -0.30));
+  ASSERT_EQ(response.status, 200) << response.body;
+  const json out = json::parse(response.body);
+  EXPECT_EQ(out["status"], "unsolvable");
+  EXPECT_TRUE(out["sequences"].empty());
+  EXPECT_THAT(out["reason"].get<std::string>(),
+              HasSubstr("No primitive that uses stone 4 (pick_near, pick_far)"));
+  ASSERT_FALSE(out["failures"].empty());
+  const json& f = out["failures"][0];
+  EXPECT_EQ(f["assert"], "reachable_target");
+  EXPECT_EQ(f["symbol_path"][0], "START");
+  EXPECT_EQ(f["primitive"], "pick_far");
+  EXPECT_EQ(f["dimension"], "y");
+  EXPECT_EQ(f["point"], json({{"x", 0.70}, {"y", 0.55}, {"z", 0.02}}));
+  EXPECT_GT(f["distance"].get<double>(), 2.0);
+}
+
+TEST(SequenceApi, BudgetExhaustedSaysWhichBound) {
+  json body = scene_request(0.72, 0.30, 0.50, -0.30);
+  body["options"]["max_evaluations"] = 3;
+  const json out = json::parse(call(body).body);
+  EXPECT_EQ(out["status"], "budget_exhausted");
+  EXPECT_EQ(out["bound"], "max_evaluations");
+  EXPECT_THAT(out["reason"].get<std::string>(), HasSubstr("max_evaluations"));
+}
+
+// Every bad field is a 422 problem+json naming it.
+std::vector<std::string> pointers(const Response& r) {
+  std::vector<std::string> out;
+  const json problem = json::parse(r.body);
+  for (const auto& e : problem["errors"]) out.push_back(e["pointer"]);
+  return out;
+}
+
+TEST(SequenceApi, BadFieldsAreLocated) {
+  struct Case {
+    const char* what;
+    std::function<void(json&)> edit;
+    const char* pointer;
+  };
+  const std::vector<Case> cases = {
+      {"unknown dimension", [](json& b) { b["targets"]["stone"][0]["point"]["w"] = 1; },
+       "/targets/stone/0/point/w"},
+      {"not a number", [](json& b) { b["transition"]["x"] = "high"; }, "/transition/x"},
+      {"mode", [](json& b) { b["mode"] = "best"; }, "/mode"},
+      {"n too large", [](json& b) { b["n"] = 100000; }, "/n"},
+      {"negative seed", [](json& b) { b["seed"] = -1; }, "/seed"},
+      {"k_sigma", [](json& b) { b["options"]["k_sigma"] = 0; }, "/options/k_sigma"},
+      {"metric", [](json& b) { b["options"]["metric"] = "euclid"; }, "/options/metric"},
+      {"unknown option", [](json& b) { b["options"]["speed"] = 1; }, "/options/speed"},
+      {"depth", [](json& b) { b["options"]["max_depth"] = 0; }, "/options/max_depth"},
+      {"targets shape", [](json& b) { b["targets"]["stone"] = 3; }, "/targets/stone"},
+      {"target without point",
+       [](json& b) {
+         b["targets"]["stone"][0] = {{"label", "4"}};
+       },
+       "/targets/stone/0"},
+      {"missing keyword key", [](json& b) { b["targets"].erase("field"); }, "/targets"},
+      {"unknown member", [](json& b) { b["colour"] = "red"; }, "/colour"},
+      {"no library", [](json& b) { b.erase("library"); }, "/library"},
+      {"unknown stored grammar", [](json& b) { b["grammar"] = "nope"; }, "/grammar"},
+      {"grammar notation error", [](json& b) { b["grammar"] = "START -> MOVE (1.5)\nMOVE -> home (1.0)\n"; },
+       "/grammar"},
+      {"library error", [](json& b) { b["library"]["primitives"]["home"]["noise"] = -1; },
+       "/library/primitives/home/noise"},
+      {"start", [](json& b) { b["start"] = "MOVE"; }, "/start"},
+  };
+  for (const auto& c : cases) {
+    json body = scene_request(0.72, 0.30, 0.50, -0.30);
+    c.edit(body);
+    const Response r = call(body);
+    EXPECT_EQ(r.status, 422) << c.what << ": " << r.body;
+    EXPECT_EQ(r.content_type, "application/problem+json") << c.what;
+    const auto where = pointers(r);
+    EXPECT_THAT(where, ::testing::Contains(::testing::StartsWith(c.pointer))) << c.what << ": " << r.body;
+  }
+}
+
+TEST(SequenceApi, MalformedJsonIsAProblemNotACrash) {
+  Request r;
+  r.body = "{\"grammar\": ";
+  EXPECT_EQ(handle_sequence(r, Context{}).status, 422);
+  r.body = std::string(100, '[') + std::string(100, ']');
+  const Response deep = handle_sequence(r, Context{});
+  EXPECT_GE(deep.status, 400);
+  EXPECT_LT(deep.status, 500);
+}
+
+TEST(SequenceApi, ATerminalWithoutAPrimitiveIsLocatedInTheGrammar) {
+  json body = scene_request(0.72, 0.30, 0.50, -0.30);
+  body["library"]["primitives"].erase("home");
+  const Response r = call(body);
+  ASSERT_EQ(r.status, 422);
+  EXPECT_THAT(r.body, HasSubstr("terminal 'home' runs primitive 'home'"));
+  EXPECT_THAT(pointers(r), ::testing::Contains(::testing::StartsWith("/grammar")));
+}
+
+}  // namespace
+}  // namespace mpseq::api
