@@ -16,3 +16,15 @@ target_sources(mpseq_api PRIVATE ${mpseq_schema_cpp})
 # Content ids are SHA-256 (api/resource_handlers.cpp).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(mpseq_api PUBLIC OpenSSL::Crypto)
+
+# The tic-tac-toe example compiled in (examples/tictactoe/embed.cmake): what /v1/tictactoe/move
+# falls back to when the store does not hold the grammar and library named "tictactoe".
+set(mpseq_tictactoe_dir ${PROJECT_SOURCE_DIR}/examples/tictactoe)
+set(mpseq_tictactoe_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/tictactoe_example_data.cpp)
+add_custom_command(OUTPUT ${mpseq_tictactoe_cpp}
+                   COMMAND ${CMAKE_COMMAND} -DEXAMPLE_DIR=${mpseq_tictactoe_dir} -DOUT=${mpseq_tictactoe_cpp}
+                           -P ${mpseq_tictactoe_dir}/embed.cmake
+                   DEPENDS ${mpseq_tictactoe_dir}/grammar.txt ${mpseq_tictactoe_dir}/library.json
+                           ${mpseq_tictactoe_dir}/embed.cmake
+                   COMMENT "Embedding the tic-tac-toe example")
+target_sources(mpseq_api PRIVATE ${mpseq_tictactoe_cpp})

@@ -29,7 +29,7 @@ namespace mpseq::grammar {
 inline constexpr std::size_t kMaxSequenceLength = 10'000;  // Viterbi trees stay shallow enough to print
 
 struct ParseOptions {
-  std::size_t max_items = 20'000'000;  // chart items and constituents; beyond, limit_exceeded
+  std::size_t max_items = 4'000'000;    // chart items and constituents (~200 MB); beyond, limit_exceeded
   std::size_t max_steps =
       50'000'000;  // item extensions, about a second (the cubic work of ambiguous grammars)
 };

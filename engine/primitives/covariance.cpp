@@ -38,4 +38,18 @@ void symmetrise_from_lower(Eigen::MatrixXd& cov) {
   }
 }
 
+Eigen::VectorXd draw_gaussian(const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, Random& rng) {
+  Eigen::MatrixXd jittered = cov;
+  const double scale = cov.size() ? std::max(cov.diagonal().maxCoeff(), 1e-300) : 1.0;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  for (double jitter = 1e-12; jitter < 1.0; jitter *= 100.0) {
+    jittered.diagonal() = cov.diagonal().array() + jitter * scale;
+    llt.compute(jittered);
+    if (llt.info() == Eigen::Success) break;
+  }
+  Eigen::VectorXd xi(mean.size());
+  for (Eigen::Index i = 0; i < xi.size(); ++i) xi[i] = rng.normal();
+  return mean + llt.matrixL() * xi;
+}
+
 }  // namespace mpseq::primitives

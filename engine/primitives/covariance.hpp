@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/random.hpp"
+
 namespace mpseq::primitives {
 
 // Relative tolerances: entries are compared against the largest magnitude in the matrix.
@@ -20,5 +22,9 @@ std::optional<std::string> covariance_problem(const Eigen::MatrixXd& cov);
 // rounding: a negative diagonal entry becomes 0 together with its row and column (a variance of
 // zero admits no covariance), which is what the exact result would have been.
 void symmetrise_from_lower(Eigen::MatrixXd& cov);
+
+// mean + L xi with L L^T = cov (plus a jitter of 1e-12 of the largest variance, so a PSD but
+// singular covariance factorises) and xi standard normal from `rng`.
+Eigen::VectorXd draw_gaussian(const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, Random& rng);
 
 }  // namespace mpseq::primitives

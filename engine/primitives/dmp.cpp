@@ -203,4 +203,23 @@ Trajectory DMP::trajectory(int samples) const {
   return t;
 }
 
+Eigen::MatrixXd DMP::sample(std::uint64_t seed, int samples) const {
+  samples = std::max(samples, 1);
+  Random rng(seed);
+  const Eigen::VectorXd y0 = draw_gaussian(start_.mean, start_.cov, rng);
+  const Eigen::VectorXd g = draw_gaussian(goal_.mean, goal_.cov, rng);
+  const Eigen::MatrixXd run = rollout(y0, g);
+  Eigen::MatrixXd out(samples, dims());
+  for (int s = 0; s < samples; ++s) {
+    const double x = (samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1)) * kDmpRolloutSteps;
+    const int i = std::min(static_cast<int>(x), kDmpRolloutSteps - 1);
+    const double t = x - i;
+    out.row(s) = (1.0 - t) * run.row(i) + t * run.row(i + 1);
+  }
+  // The same end correction as the mean, so a sample ends exactly at its drawn goal.
+  const Eigen::RowVectorXd end_error = g.transpose() - run.row(kDmpRolloutSteps);
+  for (int s = 0; s < samples; ++s) out.row(s) += (samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1)) * end_error;
+  return out;
+}
+
 }  // namespace mpseq::primitives

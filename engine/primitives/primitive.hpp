@@ -51,6 +51,13 @@ class Primitive {
   // endpoint(a): the mean at phase 1.
   virtual Eigen::VectorXd endpoint() const = 0;
   virtual Trajectory trajectory(int samples) const = 0;
+  // One movement drawn from the primitive at `samples` phases evenly spaced on [0, 1]
+  // (samples x dims), reproducible from `seed` on any machine. Without observation noise: a
+  // smooth movement. The default, for a representation without a distribution, is its mean.
+  virtual Eigen::MatrixXd sample(std::uint64_t seed, int samples) const {
+    (void)seed;
+    return trajectory(samples).mean;
+  }
 };
 
 using PrimitivePtr = std::shared_ptr<const Primitive>;

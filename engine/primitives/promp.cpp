@@ -179,4 +179,18 @@ Trajectory ProMP::trajectory(int samples) const {
   return t;
 }
 
+Eigen::MatrixXd ProMP::sample(std::uint64_t seed, int samples) const {
+  samples = std::max(samples, 1);
+  Random rng(seed);
+  const Eigen::VectorXd w = draw_gaussian(mean_, cov_, rng);
+  const int n = basis_.n;
+  Eigen::MatrixXd out(samples, dims_);
+  Eigen::VectorXd phi(n);
+  for (int s = 0; s < samples; ++s) {
+    basis_.activations(samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1), phi);
+    for (int i = 0; i < dims_; ++i) out(s, i) = phi.dot(w.segment(static_cast<Eigen::Index>(i) * n, n));
+  }
+  return out;
+}
+
 }  // namespace mpseq::primitives

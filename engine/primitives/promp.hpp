@@ -28,6 +28,8 @@ class ProMP final : public Primitive {
   Expected<std::shared_ptr<const Primitive>> condition(const Point& p, double phase) const override;
   Eigen::VectorXd endpoint() const override;
   Trajectory trajectory(int samples) const override;
+  // Weights drawn from N(mean, cov) through a Cholesky factor, then Phi w at each phase.
+  Eigen::MatrixXd sample(std::uint64_t seed, int samples) const override;
 
   // The same conditioning with the concrete type, for callers that chain many updates.
   Expected<std::shared_ptr<const ProMP>> condition_promp(const Point& p, double phase) const;

@@ -158,6 +158,29 @@ def main():
         for i in range(3):
             tail = bytes(rng.randrange(256) for _ in range(160))
             write("fuzz_evaluation", "%s_%d" % (name, i), NOTATION[name].encode() + b"\0" + tail)
+    # Sequence requests against the catalog of fuzz_sequence_request ("small" grammar and library).
+    base = {"grammar": "small", "library": "small", "transition": {"x": 0.0, "y": 0.0, "gripper": 1.0},
+            "viapoints": [],
+            "targets": {"stone": [{"point": {"x": 0.2, "y": 0.0}, "label": "0"}],
+                        "field": [{"point": {"x": 1.0, "y": 0.2}, "label": "4"}]},
+            "mode": "sample", "n": 1, "k": 1, "seed": 7,
+            "options": {"k_sigma": 2.0, "metric": "per_dimension", "max_depth": 16, "max_evaluations": 2000,
+                        "deadline_ms": 100, "trajectory_samples": 5}}
+    seeds = {"by_name": base}
+    for mode in ("most_probable", "top_k"):
+        seeds["mode_" + mode] = dict(base, mode=mode, k=3)
+    seeds["inline_text_grammar"] = dict(base, grammar=SMALL)
+    seeds["inline_json_grammar"] = dict(base, grammar={"name": "g", "start": ["S"],
+                                                       "rules": [{"lhs": "S", "rhs": ["a", "b"], "p": 1.0}],
+                                                       "terminals": {"a": {"keywords": ["stone"]}}})
+    seeds["viapoint_mahalanobis"] = dict(base, viapoints=[{"point": {"x": 0.5}, "label": "v"}],
+                                         options=dict(base["options"], metric="mahalanobis"))
+    seeds["bad_fields"] = dict(base, transition={"x": "nan"}, mode="all")
+    seeds["unknown_grammar"] = dict(base, grammar="nope")
+    seeds["start_symbol"] = dict(base, targets={"stone": []}, start="MOVE")
+    for name, doc in seeds.items():
+        write("fuzz_sequence_request", name, json.dumps(doc))
+    write("fuzz_sequence_request", "not_json", '{"grammar": ')
 
 
 if __name__ == "__main__":

@@ -85,12 +85,14 @@ TEST_F(TicTacToeLibrary, PicksReachTheirPartOfThePileOnly) {
     const PilePart part = std::string(name) == "pick_near" ? PilePart::near : PilePart::far;
     for (const auto& s : layout_.stones) {
       const auto r = pick->reach(on_table(s.at), std::nullopt, options_);
-      EXPECT_EQ(r.reachable, s.part == part) << name << " stone " << s.label << ": " << r.distance << " sigma";
+      EXPECT_EQ(r.reachable, s.part == part)
+          << name << " stone " << s.label << ": " << r.distance << " sigma";
       // Clear margins, not a knife edge: in-region well inside 2 sigma, out-of-region far outside.
-      if (s.part == part)
+      if (s.part == part) {
         EXPECT_LT(r.distance, 1.8) << name << " stone " << s.label;
-      else
+      } else {
         EXPECT_GT(r.distance, 3.0) << name << " stone " << s.label;
+      }
     }
   }
 }
@@ -106,8 +108,11 @@ TEST_F(TicTacToeLibrary, PlacesReachTheirColumnsOnlyFromEveryStone) {
       for (int f = 0; f < 9; ++f) {
         const bool mine = field_column(f) == columns[0] || field_column(f) == columns[1];
         const auto r = place->reach(on_table(layout_.fields[f].at), std::nullopt, options_);
-        EXPECT_EQ(r.reachable, mine) << name << " from stone " << s.label << " field " << f << ": " << r.distance;
-        if (!mine) EXPECT_GT(r.distance, 2.4) << name << " field " << f;
+        EXPECT_EQ(r.reachable, mine) << name << " from stone " << s.label << " field " << f << ": "
+                                     << r.distance;
+        if (!mine) {
+          EXPECT_GT(r.distance, 2.4) << name << " field " << f;
+        }
       }
     }
   }

@@ -84,9 +84,15 @@ TEST_F(TicTacToeSequences, EveryStoneOnEveryFieldIsSolvedByTheRightPrimitives) {
       ASSERT_EQ(terminals.size(), 5u);
       EXPECT_EQ(terminals[0], stone.part == PilePart::near ? "pick_near" : "pick_far");
       EXPECT_EQ(terminals[1], "close");
-      if (field_column(f) == 0) EXPECT_EQ(terminals[2], "place_left");
-      if (field_column(f) == 2) EXPECT_EQ(terminals[2], "place_right");
-      if (field_column(f) == 1) EXPECT_TRUE(terminals[2] == "place_left" || terminals[2] == "place_right");
+      if (field_column(f) == 0) {
+        EXPECT_EQ(terminals[2], "place_left");
+      }
+      if (field_column(f) == 2) {
+        EXPECT_EQ(terminals[2], "place_right");
+      }
+      if (field_column(f) == 1) {
+        EXPECT_TRUE(terminals[2] == "place_left" || terminals[2] == "place_right");
+      }
       EXPECT_EQ(terminals[3], "open");
       EXPECT_EQ(terminals[4], "home");
       // The stone is consumed by the pick, the field by the place, each where the mean passes it.

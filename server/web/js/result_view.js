@@ -39,7 +39,8 @@ export function renderResult(container, answer, {layout, board, highlight} = {})
   const head = h('div', {class: `status status-${status}`}, [
     h('strong', {text: status}),
     answer.stats ? h('span', {class: 'muted', text: `  ${answer.stats.evaluations ?? '?'} evaluations, ` +
-      `${answer.stats.backtracks ?? 0} backtracks, ${fmt(answer.stats.elapsed_ms ?? 0, 2)} ms`}) : null,
+      `${answer.stats.backtracks ?? 0} backtracks` +
+      (Number.isFinite(answer.stats.elapsed_ms) ? `, ${fmt(answer.stats.elapsed_ms, 2)} ms` : '')}) : null,
     Number.isFinite(answer.seed) ? h('span', {class: 'muted', text: `  seed ${answer.seed}`}) : null,
   ]);
   container.append(head);

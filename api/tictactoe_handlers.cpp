@@ -1,0 +1,212 @@
+#include "api/tictactoe_handlers.hpp"
+
+#include <algorithm>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/grammar_json.hpp"
+#include "api/json_body.hpp"
+#include "api/problem.hpp"
+#if __has_include("api/sequence_handler.hpp")
+#include "api/sequence_handler.hpp"
+#define MPSEQ_HAVE_SEQUENCE_HANDLER 1
+#endif
+#include "engine/tasks/tictactoe/game.hpp"
+#include "engine/tasks/tictactoe/layout.hpp"
+
+namespace mpseq::api {
+
+namespace tictactoe_example {  // generated from examples/tictactoe by embed.cmake
+std::string_view grammar_text();
+std::string_view library_json();
+}  // namespace tictactoe_example
+
+namespace {
+
+using nlohmann::json;
+namespace ttt = tasks::tictactoe;
+
+constexpr const char* kExampleName = "tictactoe";
+
+json point_json(const ttt::Location& l) {
+  return {{"x", l.x}, {"y", l.y}, {"z", l.z}};
+}
+
+json layout_json(const ttt::Layout& layout) {
+  json fields = json::array();
+  for (int f = 0; f < 9; ++f)
+    fields.push_back({{"label", layout.fields[f].label},
+                      {"point", point_json(layout.fields[f].at)},
+                      {"row", ttt::field_row(f)},
+                      {"column", ttt::field_column(f)}});
+  json stones = json::array();
+  for (const auto& s : layout.stones)
+    stones.push_back({{"label", s.label},
+                      {"point", point_json(s.at)},
+                      {"part", s.part == ttt::PilePart::near ? "near" : "far"}});
+  json home = point_json(layout.home.at);
+  home["gripper"] = layout.home.gripper;
+  return {{"dims", {"x", "y", "z", "gripper"}},
+          {"fields", std::move(fields)},
+          {"stones", std::move(stones)},
+          {"home", std::move(home)},
+          {"travel_height", layout.travel_height},
+          {"regions",
+           {{"pick_near", {{"stones", {"0", "1"}}}},
+            {"pick_far", {{"stones", {"2", "3", "4"}}}},
+            {"place_left", {{"columns", ttt::kLeftColumns}}},
+            {"place_right", {{"columns", ttt::kRightColumns}}}}}};
+}
+
+// The sentence of an error without its location prefix (the location is in errors[].pointer).
+std::string reason(const Error& e) {
+  return e.problems.empty() ? e.message : e.problems.front().message;
+}
+
+Response invalid(const std::string& detail, const std::string& pointer, const std::string& request_id) {
+  return problem(422, "Unprocessable Content", detail, {Problem{pointer, detail}}, request_id);
+}
+
+// The move body: board (required), seed (default 0), stones (default: the labels not yet used,
+// assuming the robot took its stones in label order), options (passed on to the evaluation).
+struct MoveRequest {
+  ttt::Board board;
+  std::uint64_t seed = 0;
+  std::vector<std::string> stones;
+  json options;
+};
+
+Expected<MoveRequest> read_move(const json& body, const ttt::Layout& layout) {
+  if (!body.is_object()) return Error::at("", "the body must be a JSON object {\"board\": \"X.O......\"}");
+  for (const auto& [key, value] : body.items())
+    if (key != "board" && key != "seed" && key != "stones" && key != "options")
+      return Error::at(pointer_append("", key), "unknown member; expected board, seed, stones or options");
+  if (!body.contains("board") || !body["board"].is_string())
+    return Error::at("/board", "required: the board as 9 characters 'X', 'O' or '.', row-major");
+  auto board = ttt::Board::parse(body["board"].get<std::string>());
+  if (!board) return board.error();
+  MoveRequest move{*board, 0, {}, json::object()};
+  if (body.contains("seed")) {
+    const json& s = body["seed"];
+    if (!s.is_number_unsigned()) return Error::at("/seed", "must be an integer from 0 to 2^64 - 1");
+    move.seed = s.get<std::uint64_t>();
+  }
+  const int used = board->count(ttt::Cell::robot);
+  if (body.contains("stones")) {
+    const json& list = body["stones"];
+    if (!list.is_array()) return Error::at("/stones", "must be an array of the labels of the stones left");
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = pointer_append("/stones", i);
+      if (!list[i].is_string() || !layout.stone(list[i].get<std::string>()))
+        return Error::at(
+            where, "not a stone of the layout (labels \"0\" to \"" + layout.stones.back().label + "\")");
+      if (!seen.insert(list[i].get<std::string>()).second) return Error::at(where, "listed twice");
+      move.stones.push_back(list[i].get<std::string>());
+    }
+    if (static_cast<int>(move.stones.size()) + used > static_cast<int>(layout.stones.size()))
+      return Error::at("/stones", "more stones left than the robot has not yet placed (" +
+                                      std::to_string(layout.stones.size() - used) + ")");
+  } else {
+    for (std::size_t i =
+             static_cast<std::size_t>(std::min<int>(used, static_cast<int>(layout.stones.size())));
+         i < layout.stones.size(); ++i)
+      move.stones.push_back(layout.stones[i].label);
+  }
+  if (body.contains("options")) {
+    if (!body["options"].is_object())
+      return Error::at("/options", "must be an object (sequence request options)");
+    move.options = body["options"];
+  }
+  return move;
+}
+
+// The grammar and library: by name from the catalog, else the example compiled in, inline.
+Expected<std::pair<json, json>> resources(const Context& ctx) {
+  if (ctx.catalog && ctx.catalog->grammar(kExampleName) && ctx.catalog->library(kExampleName))
+    return std::pair<json, json>{kExampleName, kExampleName};
+  auto spec = read_grammar_spec(tictactoe_example::grammar_text());
+  json library = json::parse(tictactoe_example::library_json(), nullptr, false);
+  if (!spec || library.is_discarded())
+    return Error{ErrorCode::internal, "the compiled-in tic-tac-toe example does not load", {}};
+  return std::pair<json, json>{grammar_to_json(*spec), std::move(library)};
+}
+
+}  // namespace
+
+Response handle_tictactoe_layout(const Request& /*request*/) {
+  return json_response(200, layout_json(ttt::standard_layout()).dump());
+}
+
+Response handle_tictactoe_move(const Request& request, const Context& ctx) {
+  const ttt::Layout layout = ttt::standard_layout();
+  auto body = parse_json_body(request.body);
+  if (!body) return problem(body.error(), request.request_id);
+  auto move_request = read_move(*body, layout);
+  if (!move_request) {
+    const auto& e = move_request.error();
+    return invalid(e.problems.empty() ? e.message : e.problems.front().message,
+                   e.problems.empty() ? "" : e.problems.front().where, request.request_id);
+  }
+  const MoveRequest& m = *move_request;
+  // A finished game is a conflict with the game's state; a malformed or impossible board is invalid.
+  if (auto turn = ttt::check_robot_turn(m.board); !turn) {
+    const bool over = turn.error().message.find("game is over") != std::string::npos;
+    return problem(over ? 409 : 422, over ? "Conflict" : "Unprocessable Content", reason(turn.error()),
+                   turn.error().problems, request.request_id);
+  }
+  auto chosen = ttt::choose_robot_move(m.board, m.stones, m.seed);
+  if (!chosen) {
+    const auto& e = chosen.error();
+    return problem(409, "Conflict", reason(e), e.problems, request.request_id);
+  }
+  auto named = resources(ctx);
+  if (!named) return problem(503, "Service Unavailable", named.error().message, {}, request.request_id);
+
+  const ttt::Stone& stone = *layout.stone(chosen->stone);
+  const ttt::LabelledLocation& field = layout.fields[chosen->field];
+  json home = point_json(layout.home.at);
+  home["gripper"] = layout.home.gripper;
+  json sequence_request = {{"grammar", named->first},
+                           {"library", named->second},
+                           {"transition", home},
+                           {"viapoints", json::array()},
+                           {"targets",
+                            {{"stone", {{{"point", point_json(stone.at)}, {"label", stone.label}}}},
+                             {"field", {{{"point", point_json(field.at)}, {"label", field.label}}}}}},
+                           {"mode", "sample"},
+                           {"n", 1},
+                           {"seed", m.seed}};
+  if (!m.options.empty()) sequence_request["options"] = m.options;
+
+  Request inner;
+  inner.body = sequence_request.dump();
+  inner.request_id = request.request_id;
+#ifdef MPSEQ_HAVE_SEQUENCE_HANDLER
+  Response sequence = handle_sequence(inner, ctx);
+#else
+  Response sequence =
+      problem(503, "Service Unavailable", "the sequence evaluation is not built in", {}, request.request_id);
+#endif
+  if (sequence.status >= 400) return sequence;
+  json sequence_json = json::parse(sequence.body, nullptr, false);
+  if (sequence_json.is_discarded())
+    return problem(500, "Internal Server Error", "the sequence response is not JSON", {}, request.request_id);
+
+  std::vector<std::string> left;
+  for (const auto& s : m.stones)
+    if (s != chosen->stone) left.push_back(s);
+  json out = {{"field", chosen->field},
+              {"stone", chosen->stone},
+              {"board", chosen->after.str()},
+              {"outcome", ttt::to_string(chosen->after.outcome())},
+              {"stones", left},
+              {"sequence", std::move(sequence_json)}};
+  return json_response(200, out.dump());
+}
+
+}  // namespace mpseq::api

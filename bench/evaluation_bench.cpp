@@ -1,0 +1,212 @@
+// The evaluation's speed: a tic-tac-toe-sized request (5 primitives over 4 dimensions with 10 basis
+// functions each, trajectories of 50 samples) in-process, and the cost against derivation length
+// of a recursive grammar with via-points (it must grow linearly when nothing is backtracked into).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "api/grammar_json.hpp"
+#include "api/handler.hpp"
+#include "api/library_json.hpp"
+#include "api/sequence_handler.hpp"
+#include "engine/evaluation/evaluate.hpp"
+#include "engine/primitives/promp.hpp"
+
+namespace {
+
+using namespace mpseq;
+
+// A ProMP whose mean runs smoothly from `from` to `to` per dimension; `sd_start`/`sd_end` set the
+// spread at both ends (independently), or with `rigid` the whole path shifts as one plus `sd_end`.
+struct Dim {
+  double from, to, sd_start, sd_end;
+  bool rigid = false;
+  double arc = 0.0;
+};
+
+primitives::PrimitivePtr make_promp(const std::vector<Dim>& dims, int n = 10) {
+  primitives::GaussianBasis basis;
+  basis.n = n;
+  const Eigen::VectorXd z = Eigen::VectorXd::LinSpaced(201, 0.0, 1.0);
+  const Eigen::MatrixXd phi = basis.matrix(z);
+  Eigen::MatrixXd gram = phi.transpose() * phi;
+  gram.diagonal().array() += 1e-9;
+  const auto ldlt = gram.ldlt();
+  auto fit = [&](const Eigen::VectorXd& f) -> Eigen::VectorXd { return ldlt.solve(phi.transpose() * f); };
+  const Eigen::VectorXd s = z.array().square() * (3.0 - 2.0 * z.array());
+  const Eigen::VectorXd up = fit(s), down = fit((1.0 - s.array()).matrix());
+  const Eigen::VectorXd bump = fit((4.0 * z.array() * (1.0 - z.array())).matrix());
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  const int d = static_cast<int>(dims.size());
+  Eigen::VectorXd mean(n * d);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n * d, n * d);
+  for (int i = 0; i < d; ++i) {
+    const Dim& x = dims[static_cast<std::size_t>(i)];
+    mean.segment(i * n, n) = x.from * down + x.to * up + x.arc * bump;
+    auto block = cov.block(i * n, i * n, n, n);
+    if (x.rigid) block = x.sd_start * x.sd_start * ones * ones.transpose() + x.sd_end * x.sd_end * up * up.transpose();
+    else block = x.sd_start * x.sd_start * down * down.transpose() + x.sd_end * x.sd_end * up * up.transpose();
+    block.diagonal().array() += 1e-8;
+  }
+  auto p = primitives::ProMP::create(basis, d, mean, cov, Eigen::VectorXd::Constant(d, 1e-6));
+  if (!p) throw std::runtime_error(p.error().message);
+  return std::move(p).value();
+}
+
+std::shared_ptr<const grammar::Grammar> grammar_of(const std::string& text) {
+  auto g = api::load_grammar(text);
+  if (!g) throw std::runtime_error(g.error().message);
+  return std::move(g).value();
+}
+
+primitives::Point point(std::vector<int> dims, std::vector<double> values) {
+  primitives::Point p;
+  p.dims = std::move(dims);
+  p.values = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  return p;
+}
+
+// The paper's pick-and-place task: stones near and far, fields left and right (as tests/support).
+struct TicTacToe {
+  std::shared_ptr<const grammar::Grammar> grammar = grammar_of(R"(@name tictactoe
+START -> MOVE (1.00)
+MOVE -> pick_near TO (0.40) | pick_far TO (0.60)
+TO -> LEFT home (0.47) | RIGHT home (0.53)
+LEFT -> close place_left open (1.00)
+RIGHT -> close place_right open (1.00)
+@terminal pick_near keywords=stone
+@terminal pick_far keywords=stone
+@terminal place_left keywords=field
+@terminal place_right keywords=field
+)");
+  std::shared_ptr<primitives::Library> library = [] {
+    auto lib = std::make_shared<primitives::Library>();
+    lib->name = "tictactoe";
+    lib->dims = {"x", "y", "z", "gripper"};
+    const Dim open{1, 1, 0.05, 0, true}, closed{0, 0, 0.05, 0, true};
+    auto pick = [&](double x) { return make_promp({{0.3, x, 0.05, 0.05}, {0, 0.3, 0.05, 0.05}, {0.3, 0.02, 0.05, 0.01, false, 0.1}, open}); };
+    auto hand = [&](double a, double b) {
+      return make_promp({{0.55, 0.55, 0.5, 0, true}, {0, 0, 0.5, 0, true}, {0.1, 0.1, 0.5, 0, true}, {a, b, 0.05, 0.02}});
+    };
+    auto place = [&](double y) {
+      return make_promp({{0.55, 0.5, 0.15, 0.08}, {0.3, y, 0.1, 0.03}, {0.02, 0.02, 0.05, 0.01, false, 0.2}, closed});
+    };
+    lib->primitives["pick_near"] = pick(0.45);
+    lib->primitives["pick_far"] = pick(0.70);
+    lib->primitives["close"] = hand(1, 0);
+    lib->primitives["open"] = hand(0, 1);
+    lib->primitives["place_left"] = place(-0.15);
+    lib->primitives["place_right"] = place(-0.30);
+    lib->primitives["home"] = make_promp({{0.5, 0.3, 0.5, 0.01}, {0, 0, 0.5, 0.01}, {0.02, 0.3, 0.5, 0.01}, open});
+    return lib;
+  }();
+  evaluation::Request request = [] {
+    evaluation::Request r;
+    r.transition = point({0, 1, 2, 3}, {0.3, 0.0, 0.3, 1.0});
+    r.targets.push_back({"field", {{point({0, 1, 2}, {0.5, -0.3, 0.02}), "7"}}});
+    r.targets.push_back({"stone", {{point({0, 1, 2}, {0.72, 0.3, 0.02}), "4"}}});
+    r.seed = 7;
+    return r;
+  }();
+};
+
+void BM_SequenceTicTacToe(benchmark::State& state) {
+  TicTacToe t;
+  t.request.mode = static_cast<evaluation::Mode>(state.range(0));
+  std::uint64_t evaluations = 0;
+  for (auto _ : state) {
+    auto result = evaluation::evaluate(*t.grammar, *t.library, t.request);
+    if (!result || result->status != evaluation::Status::solved || result->sequences[0].steps.size() != 5)
+      state.SkipWithError("not solved");
+    evaluations = result->stats.evaluations;
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+// 0: sample (n = 1), 1: most_probable.
+BENCHMARK(BM_SequenceTicTacToe)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same through the handler: request JSON in, response JSON (with 5 × 50-sample trajectories) out,
+// grammar and library from a catalog as the server has them.
+class OneCatalog : public api::Catalog {
+ public:
+  explicit OneCatalog(const TicTacToe& t) : grammar_(t.grammar), library_(t.library) {}
+  std::shared_ptr<const grammar::Grammar> grammar(std::string_view) const override { return grammar_; }
+  std::shared_ptr<const primitives::Library> library(std::string_view) const override { return library_; }
+
+ private:
+  std::shared_ptr<const grammar::Grammar> grammar_;
+  std::shared_ptr<const primitives::Library> library_;
+};
+
+void BM_SequenceHandlerTicTacToe(benchmark::State& state) {
+  TicTacToe t;
+  OneCatalog catalog(t);
+  api::Request request;
+  request.body = R"({"grammar": "tictactoe", "library": "tictactoe", "seed": 7,
+    "transition": {"x": 0.3, "y": 0.0, "z": 0.3, "gripper": 1.0},
+    "targets": {"stone": [{"point": {"x": 0.72, "y": 0.3, "z": 0.02}, "label": "4"}],
+                "field": [{"point": {"x": 0.5, "y": -0.3, "z": 0.02}, "label": "7"}]}})";
+  api::Context context{&catalog, nullptr, nullptr};
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    auto response = api::handle_sequence(request, context);
+    if (response.status != 200) state.SkipWithError(response.body.c_str());
+    bytes = response.body.size();
+    benchmark::DoNotOptimize(response);
+  }
+  state.counters["response_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// A line world: `step` moves +1 from wherever it starts (2 dimensions, 10 basis functions), `last`
+// likewise. S -> step S | last, step consumes the waypoint target at its end and passes the
+// via-point halfway; last reaches the goal only from the final position, and step finds no
+// waypoint left there, so each level rejects at most one alternative on its first terminal and
+// nothing is ever backtracked into.
+void BM_SequenceLength(benchmark::State& state) {
+  const int steps = static_cast<int>(state.range(0));
+  const auto g = grammar_of("S -> step S (0.5) | last (0.5)\n@terminal step keywords=wp\n@terminal last keywords=end\n");
+  auto lib = std::make_shared<primitives::Library>();
+  lib->name = "line";
+  lib->dims = {"x", "y"};
+  const std::vector<Dim> move = {{0, 1, 1e4, 0.1, true}, {0, 0, 1.0, 0.0, true}};
+  lib->primitives["step"] = make_promp(move);
+  lib->primitives["last"] = make_promp(move);
+  evaluation::Request r;
+  r.transition = point({0, 1}, {0.0, 0.0});
+  std::vector<evaluation::Target> wp;
+  for (int i = 1; i < steps; ++i) wp.push_back({point({0}, {static_cast<double>(i)}), ""});
+  for (int i = 0; i < steps; ++i) r.viapoints.push_back({point({0}, {i + 0.5}), ""});
+  r.targets.push_back({"end", {{point({0}, {static_cast<double>(steps)}), "goal"}}});
+  r.targets.push_back({"wp", std::move(wp)});
+  r.options.max_depth = static_cast<std::uint32_t>(steps + 10);
+  r.options.max_evaluations = 100ull * static_cast<std::uint64_t>(steps) + 100;
+  r.options.deadline_ms = 600'000;
+  r.options.trajectory_samples = 0;
+  r.seed = 1;
+  evaluation::Stats stats;
+  for (auto _ : state) {
+    auto result = evaluation::evaluate(*g, *lib, r);
+    if (!result || result->status != evaluation::Status::solved ||
+        result->sequences[0].steps.size() != static_cast<std::size_t>(steps)) {
+      state.SkipWithError(result ? result->reason.c_str() : result.error().message.c_str());
+      break;
+    }
+    stats = result->stats;
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["steps"] = steps;
+  state.counters["evaluations"] = static_cast<double>(stats.evaluations);
+  state.counters["rejections"] = static_cast<double>(stats.backtracks);
+  state.counters["derivations"] = static_cast<double>(stats.derivations);
+  state.counters["per_step_us"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SequenceLength)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+}  // namespace

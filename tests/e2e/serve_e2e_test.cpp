@@ -1,0 +1,610 @@
+// End-to-end: the real `mpseq serve` binary on loopback, talked to over HTTP (httplib::Client) and
+// raw sockets for the malformed requests the hardening rules exist for.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "server_process.hpp"
+
+namespace mpseq::e2e {
+namespace {
+
+using nlohmann::json;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string example(const std::string& relative) { return read_file(source_dir() + "/examples/" + relative); }
+
+const char* kGrammarText =
+    "@name e2e_toy\n"
+    "START -> a B (0.5) | b (0.5)\n"
+    "B -> c (1.0)\n";
+
+class ServeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_dir_ = new std::string(make_temp_dir("mpseq-e2e"));
+    server_ = new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
+    ASSERT_TRUE(server_->wait_ready()) << server_->log();
+  }
+  static void TearDownTestSuite() {
+    EXPECT_EQ(server_->terminate(), 0) << server_->log();
+    delete server_;
+    std::filesystem::remove_all(*data_dir_);
+    delete data_dir_;
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", server_->port());
+    c.set_read_timeout(30, 0);
+    return c;
+  }
+  static ServerProcess* server_;
+  static std::string* data_dir_;
+};
+ServerProcess* ServeTest::server_ = nullptr;
+std::string* ServeTest::data_dir_ = nullptr;
+
+json body_of(const httplib::Result& r) { return json::parse(r->body, nullptr, false); }
+
+void expect_problem(const httplib::Result& r, int status) {
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, status) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_FALSE(r->has_header("EXCEPTION_WHAT"));
+  const auto p = body_of(r);
+  ASSERT_TRUE(p.is_object()) << r->body;
+  EXPECT_EQ(p["status"], status);
+  EXPECT_TRUE(p["errors"].is_array());
+  EXPECT_EQ(p["request_id"], r->get_header_value("X-Request-Id"));
+}
+
+TEST_F(ServeTest, HealthAndReadiness) {
+  auto c = client();
+  auto h = c.Get("/healthz");
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  auto r = c.Get("/readyz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body_of(r)["status"], "ready");
+}
+
+TEST_F(ServeTest, RequestIdIsEchoedWhenValidAndMadeOtherwise) {
+  auto c = client();
+  auto r = c.Get("/healthz", {{"X-Request-Id", "abc-123.X"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("X-Request-Id"), "abc-123.X");
+  auto bad = c.Get("/healthz", {{"X-Request-Id", "has spaces and <script>"}});
+  ASSERT_TRUE(bad);
+  const auto made = bad->get_header_value("X-Request-Id");
+  EXPECT_EQ(made.size(), 32u);
+  EXPECT_EQ(made.find_first_not_of("0123456789abcdef"), std::string::npos);
+}
+
+TEST_F(ServeTest, GrammarUploadIsContentAddressedAndIdempotent) {
+  auto c = client();
+  auto first = c.Post("/v1/grammars", kGrammarText, "text/plain");
+  ASSERT_TRUE(first);
+  ASSERT_TRUE(first->status == 201 || first->status == 200) << first->body;
+  const auto id = body_of(first)["id"].get<std::string>();
+  EXPECT_EQ(id.size(), 64u);
+  EXPECT_EQ(first->get_header_value("Location"), "/v1/grammars/" + id);
+  auto again = c.Post("/v1/grammars", kGrammarText, "text/plain");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(body_of(again)["id"], id);
+  // The JSON form of the same grammar is the same resource.
+  auto as_json = body_of(first);
+  as_json.erase("id");
+  auto third = c.Post("/v1/grammars", as_json.dump(), "application/json");
+  ASSERT_TRUE(third);
+  EXPECT_EQ(third->status, 200) << third->body;
+  EXPECT_EQ(body_of(third)["id"], id);
+
+  auto got = c.Get("/v1/grammars/" + id);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->status, 200);
+  const auto etag = got->get_header_value("ETag");
+  EXPECT_EQ(etag, "\"" + id + "\"");
+  auto not_modified = c.Get("/v1/grammars/" + id, {{"If-None-Match", etag}});
+  ASSERT_TRUE(not_modified);
+  EXPECT_EQ(not_modified->status, 304);
+  auto by_name = c.Get("/v1/grammars/e2e_toy");
+  ASSERT_TRUE(by_name);
+  EXPECT_EQ(body_of(by_name)["id"], id);
+  auto text = c.Get("/v1/grammars/" + id, {{"Accept", "text/plain"}});
+  ASSERT_TRUE(text);
+  EXPECT_EQ(text->status, 200);
+  EXPECT_NE(text->body.find("START -> a B"), std::string::npos) << text->body;
+  EXPECT_EQ(text->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
+
+  auto del = c.Delete("/v1/grammars/" + id);
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 204);
+  expect_problem(c.Get("/v1/grammars/" + id), 404);
+}
+
+TEST_F(ServeTest, InvalidUploadsArePointedProblems) {
+  auto c = client();
+  auto r = c.Post("/v1/grammars", R"({"rules": [{"lhs": "S", "rhs": [], "p": 2}]})", "application/json");
+  expect_problem(r, 422);
+  bool saw_pointer = false;
+  for (const auto& e : body_of(r)["errors"])
+    if (e["pointer"].get<std::string>().rfind("/rules/0", 0) == 0) saw_pointer = true;
+  EXPECT_TRUE(saw_pointer) << r->body;
+  expect_problem(c.Post("/v1/libraries", "{not json", "application/json"), 400);
+  auto text = c.Post("/v1/grammars", "START -> -> (", "text/plain");
+  ASSERT_TRUE(text);
+  EXPECT_GE(text->status, 400);
+  EXPECT_LT(text->status, 500);
+}
+
+TEST_F(ServeTest, ListingPaginatesWithLinkHeader) {
+  auto c = client();
+  for (int i = 0; i < 3; ++i) {
+    const std::string g = "@name page" + std::to_string(i) + "\nS -> t" + std::to_string(i) + " (1.0)\n";
+    auto r = c.Post("/v1/grammars", g, "text/plain");
+    ASSERT_TRUE(r);
+    ASSERT_LT(r->status, 300) << r->body;
+  }
+  std::set<std::string> seen;
+  std::string next = "/v1/grammars?limit=2";
+  int pages = 0;
+  while (!next.empty() && pages < 50) {
+    auto r = c.Get(next);
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const auto page = body_of(r);
+    EXPECT_LE(page["items"].size(), 2u);
+    for (const auto& item : page["items"]) EXPECT_TRUE(seen.insert(item["id"]).second) << "listed twice";
+    const auto link = r->get_header_value("Link");
+    if (page["next"].is_null()) {
+      EXPECT_TRUE(link.empty());
+      next.clear();
+    } else {
+      EXPECT_NE(link.find("rel=\"next\""), std::string::npos);
+      next = link.substr(1, link.find('>') - 1);
+    }
+    ++pages;
+  }
+  EXPECT_GE(seen.size(), 4u);  // the preloaded grammar and the three above
+  expect_problem(c.Get("/v1/grammars?limit=0"), 400);
+  expect_problem(c.Get("/v1/grammars?cursor=abc"), 400);
+}
+
+TEST_F(ServeTest, LibraryCrudAndCondition) {
+  auto c = client();
+  const auto library = example("tictactoe/library.json");
+  auto up = c.Post("/v1/libraries", library, "application/json");
+  ASSERT_TRUE(up);
+  EXPECT_EQ(up->status, 200) << "preloaded already";
+  const auto id = body_of(up)["id"].get<std::string>();
+  auto list = c.Get("/v1/libraries");
+  ASSERT_TRUE(list);
+  EXPECT_NE(list->body.find(id), std::string::npos);
+  auto lib = body_of(c.Get("/v1/libraries/" + id));
+  ASSERT_TRUE(lib["primitives"].is_object());
+  const std::string primitive = lib["primitives"].begin().key();
+  json point = json::object();
+  point[lib["dims"][0].get<std::string>()] = 0.3;
+  auto cond = c.Post("/v1/libraries/" + id + "/primitives/" + primitive + "/condition",
+                     json{{"points", {{{"point", point}, {"phase", 0.5}}}}}.dump(), "application/json");
+  ASSERT_TRUE(cond);
+  EXPECT_EQ(cond->status, 200) << cond->body;
+  EXPECT_TRUE(body_of(cond).contains("points"));
+  expect_problem(c.Post("/v1/libraries/" + id + "/primitives/no_such/condition", R"({"points": []})", "application/json"),
+                 404);
+  expect_problem(c.Post("/v1/libraries/" + id + "/primitives/" + primitive + "/condition", R"({"points": 3})",
+                        "application/json"),
+                 422);
+}
+
+TEST_F(ServeTest, LearnParseSample) {
+  auto c = client();
+  json demos = {{"dims", {"x"}}, {"basis", {{"n", 4}}},
+                {"demonstrations", {{{"points", {{0.0}, {0.5}, {1.0}}}}, {{"points", {{0.1}, {0.6}, {1.1}, {1.2}}}}}}};
+  auto learned = c.Post("/v1/libraries/learn", demos.dump(), "application/json");
+  ASSERT_TRUE(learned);
+  EXPECT_EQ(learned->status, 200) << learned->body;
+  EXPECT_EQ(body_of(learned)["type"], "promp");
+
+  auto parsed = c.Post("/v1/grammars/tictactoe/parse",
+                       R"({"sequence": ["pick_far", "close", "place_left", "open", "home"]})", "application/json");
+  ASSERT_TRUE(parsed);
+  ASSERT_EQ(parsed->status, 200) << parsed->body;
+  // The paper's grammar: 1.0 * 0.6 * 0.47 * 1.0 = 0.282.
+  EXPECT_NEAR(body_of(parsed)["probability"].get<double>(), 0.6 * 0.47, 1e-9);
+  auto outside = c.Post("/v1/grammars/tictactoe/parse", R"({"sequence": ["home"]})", "application/json");
+  ASSERT_TRUE(outside);
+  EXPECT_EQ(outside->status, 200);
+  EXPECT_EQ(body_of(outside)["probability"].get<double>(), 0.0);
+
+  auto sampled = c.Post("/v1/grammars/tictactoe/sample", R"({"n": 5, "seed": 3})", "application/json");
+  ASSERT_TRUE(sampled);
+  ASSERT_EQ(sampled->status, 200) << sampled->body;
+  EXPECT_EQ(body_of(sampled)["samples"].size(), 5u);
+  auto same = c.Post("/v1/grammars/tictactoe/sample", R"({"n": 5, "seed": 3})", "application/json");
+  EXPECT_EQ(body_of(same)["samples"], body_of(sampled)["samples"]);
+  expect_problem(c.Post("/v1/grammars/no_such_grammar/sample", "{}", "application/json"), 404);
+}
+
+TEST_F(ServeTest, SequencesSyncAndAsync) {
+  auto c = client();
+  auto request = json::parse(example("tictactoe/requests/stone0_field6.json"));
+  auto r = c.Post("/v1/sequences", request.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto location = r->get_header_value("Location");
+  const auto created = body_of(r);
+  EXPECT_EQ(location, "/v1/sequences/" + created["id"].get<std::string>());
+  EXPECT_EQ(created["status"], "solved");
+  auto again = c.Get(location);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(body_of(again), created);
+
+  request["wait"] = false;
+  auto job = c.Post("/v1/sequences", request.dump(), "application/json");
+  ASSERT_TRUE(job);
+  ASSERT_EQ(job->status, 202) << job->body;
+  const auto job_url = job->get_header_value("Location");
+  json result;
+  for (int i = 0; i < 500; ++i) {
+    auto g = c.Get(job_url);
+    ASSERT_TRUE(g);
+    ASSERT_EQ(g->status, 200);
+    result = body_of(g);
+    if (result["status"] != "queued" && result["status"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(result["status"], "solved") << result.dump();
+  // The same seed gives the same sequences, whichever way they were asked for.
+  EXPECT_EQ(result["sequences"][0]["terminals"], created["sequences"][0]["terminals"]);
+  auto del = c.Delete(job_url);
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 204);
+  expect_problem(c.Get(job_url), 404);
+  expect_problem(c.Post("/v1/sequences", R"({"grammar": 5})", "application/json"), 422);
+}
+
+TEST_F(ServeTest, TicTacToe) {
+  auto c = client();
+  auto layout = c.Get("/v1/tictactoe/layout");
+  ASSERT_TRUE(layout);
+  EXPECT_EQ(layout->status, 200);
+  EXPECT_EQ(body_of(layout)["fields"].size(), 9u);
+  auto move = c.Post("/v1/tictactoe/move", R"({"board": "X........", "seed": 1})", "application/json");
+  ASSERT_TRUE(move);
+  ASSERT_EQ(move->status, 200) << move->body;
+  const auto m = body_of(move);
+  EXPECT_EQ(m["board"].get<std::string>().size(), 9u);
+  EXPECT_EQ(std::count(m["board"].get<std::string>().begin(), m["board"].get<std::string>().end(), 'O'), 1);
+  auto bad = c.Post("/v1/tictactoe/move", R"({"board": "XXXXXXXXZ"})", "application/json");
+  ASSERT_TRUE(bad);
+  EXPECT_GE(bad->status, 400);
+  EXPECT_LT(bad->status, 500);
+}
+
+TEST_F(ServeTest, MetricsOpenApiSchemasAndWebUi) {
+  auto c = client();
+  ASSERT_TRUE(c.Get("/healthz"));
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->status, 200);
+  for (const char* name : {"mpseq_http_requests_total", "mpseq_http_request_duration_seconds_bucket",
+                           "mpseq_evaluation_queue_depth", "mpseq_evaluations_total"})
+    EXPECT_NE(m->body.find(name), std::string::npos) << name;
+  EXPECT_NE(m->body.find("route=\"/healthz\""), std::string::npos);
+  auto o = c.Get("/openapi.json");
+  ASSERT_TRUE(o);
+  EXPECT_EQ(body_of(o)["openapi"], "3.1.0");
+  auto s = c.Get("/v1/schemas/grammar.json");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->status, 200);
+  EXPECT_EQ(body_of(s)["title"], "Grammar");
+  expect_problem(c.Get("/v1/schemas/nope.json"), 404);
+  if (std::filesystem::exists(source_dir() + "/server/web/index.html")) {
+    auto ui = c.Get("/");
+    ASSERT_TRUE(ui);
+    EXPECT_EQ(ui->status, 200);
+    EXPECT_EQ(ui->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  }
+  if (std::filesystem::exists(source_dir() + "/server/web/tictactoe.html")) {
+    auto t = c.Get("/tictactoe");
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->status, 200);
+  }
+  for (const char* attack : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/..%2fCMakeLists.txt", "/.hidden",
+                             "/index.html%00.png", "/js/../../CMakeLists.txt"}) {
+    auto r = c.Get(attack);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 404) << attack;
+    EXPECT_EQ(r->body.find("cmake_minimum_required"), std::string::npos) << attack;
+  }
+}
+
+// Every path of /openapi.json is routed: with its parameters filled in, no method answers the
+// router's own "no route" 404 or 405.
+TEST_F(ServeTest, EveryOpenApiRouteIsRouted) {
+  auto c = client();
+  const auto doc = body_of(c.Get("/openapi.json"));
+  ASSERT_TRUE(doc["paths"].is_object());
+  int checked = 0;
+  for (const auto& [path, methods] : doc["paths"].items()) {
+    std::string concrete = path;
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {"{id}", "tictactoe"}, {"{name}", "grammar"}}) {
+      for (auto at = concrete.find(from); at != std::string::npos; at = concrete.find(from)) concrete.replace(at, from.size(), to);
+    }
+    for (const auto& [method, op] : methods.items()) {
+      if (method != "get" && method != "post" && method != "delete") continue;
+      auto r = method == "get"    ? c.Get(concrete)
+               : method == "post" ? c.Post(concrete, "{}", "application/json")
+                                  : c.Delete(concrete + "-not-there");
+      ASSERT_TRUE(r) << method << " " << concrete;
+      EXPECT_NE(r->status, 405) << method << " " << concrete;
+      EXPECT_EQ(r->body.find("no route for"), std::string::npos) << method << " " << concrete << ": " << r->body;
+      EXPECT_LT(r->status, 500) << method << " " << concrete << ": " << r->body;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 20);
+}
+
+TEST_F(ServeTest, ConcurrentClients) {
+  constexpr int kClients = 8, kRequests = 15;
+  std::atomic<int> ok{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kClients; ++t)
+    threads.emplace_back([&, t] {
+      auto c = client();
+      for (int i = 0; i < kRequests; ++i) {
+        const std::string g = "@name concurrent\nS -> x" + std::to_string(t) + " (1.0)\n";
+        auto up = c.Post("/v1/grammars", g, "text/plain");
+        auto parse = c.Post("/v1/grammars/tictactoe/parse", R"({"sequence": ["pick_near", "close", "place_left", "open", "home"]})",
+                            "application/json");
+        if (up && up->status < 300 && parse && parse->status == 200) ++ok;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok.load(), kClients * kRequests);
+}
+
+std::string status_line(const std::string& response) { return response.substr(0, response.find("\r\n")); }
+
+TEST_F(ServeTest, HardeningRulesStopTheirAttacks) {
+  const int port = server_->port();
+  struct Attack {
+    const char* name;
+    std::string request;
+    const char* status;
+  };
+  const std::vector<Attack> attacks = {
+      // Chunked body smuggling a second request: refused before the body is read, and the
+      // connection closed, so the smuggled GET is never answered.
+      {"transfer-encoding",
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nTransfer-Encoding: chunked\r\n\r\n"
+       "5\r\nhello\r\n0\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n",
+       "411"},
+      {"no content-length", "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\n\r\n", "411"},
+      {"duplicate content-length",
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 2\r\nContent-Length: 40\r\n\r\nab",
+       "400"},
+      {"malformed content-length", "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 1x\r\n\r\na",
+       "400"},
+      {"content-encoding",
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Encoding: gzip\r\nContent-Length: 2\r\n\r\n{}",
+       "415"},
+      {"unexpected content-type",
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-www-form-urlencoded\r\nContent-Length: 3\r\n\r\na=b",
+       "415"},
+      {"text body where only JSON is taken",
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 2\r\n\r\n{}", "415"},
+      {"percent-encoded CRLF in a header", "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Note: a%0d%0aSet-Cookie: s=1\r\n\r\n", "400"},
+      {"bare CR in a header", "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Note: a\rb\r\n\r\n", "400"},
+      {"client REMOTE_ADDR", "GET /healthz HTTP/1.1\r\nHost: x\r\nREMOTE_ADDR: 10.1.2.3\r\n\r\n", "400"},
+      {"client LOCAL_ADDR", "GET /healthz HTTP/1.1\r\nHost: x\r\nLOCAL_ADDR: 10.1.2.3\r\n\r\n", "400"},
+      {"body over the limit",
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 999999999\r\n\r\nS", "413"},
+      {"body on GET", "GET /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello", "400"},
+  };
+  for (const auto& a : attacks) {
+    const auto response = raw_exchange(port, a.request);
+    EXPECT_EQ(status_line(response).substr(9, 3), a.status) << a.name << ":\n" << response;
+    EXPECT_NE(response.find("application/problem+json"), std::string::npos) << a.name;
+    EXPECT_EQ(response.find("EXCEPTION_WHAT"), std::string::npos) << a.name;
+    EXPECT_EQ(response.find("Set-Cookie"), std::string::npos) << a.name;
+    // One response only: nothing smuggled behind the refused request is answered.
+    EXPECT_EQ(response.find("HTTP/1.1", 1), std::string::npos) << a.name << ":\n" << response;
+  }
+}
+
+TEST_F(ServeTest, RangeNeverTruncatesAProblem) {
+  auto c = client();
+  auto r = c.Get("/v1/grammars/not-there", {{"Range", "bytes=0-9"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_TRUE(body_of(r).is_object()) << r->body;
+  EXPECT_FALSE(r->has_header("Content-Range"));
+  auto ok = c.Get("/healthz", {{"Range", "bytes=0-3"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  EXPECT_EQ(body_of(ok)["status"], "ok");
+  const auto raw = raw_exchange(server_->port(), "GET /v1/grammars/x HTTP/1.1\r\nHost: x\r\nRange: bytes=zz\r\nConnection: close\r\n\r\n");
+  const auto body = raw.substr(raw.find("\r\n\r\n") + 4);
+  EXPECT_TRUE(json::parse(body.substr(0, body.rfind('}') + 1), nullptr, false).is_object()) << raw;
+}
+
+TEST_F(ServeTest, MethodsAndUnknownRoutes) {
+  auto c = client();
+  auto r = c.Put("/v1/grammars", "{}", "application/json");
+  expect_problem(r, 405);
+  EXPECT_NE(r->get_header_value("Allow").find("POST"), std::string::npos);
+  expect_problem(c.Get("/v1/nothing"), 404);
+  auto raw = raw_exchange(server_->port(), "BREW /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(status_line(raw).substr(9, 1), "4") << raw;
+}
+
+TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
+  const auto dir = make_temp_dir("mpseq-e2e-restart");
+  std::string grammar_id, library_id, sequence_url;
+  json sequence;
+  {
+    ServerProcess server(dir);
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    auto g = c.Post("/v1/grammars", example("tictactoe/grammar.txt"), "text/plain");
+    ASSERT_TRUE(g);
+    ASSERT_EQ(g->status, 201) << g->body;
+    grammar_id = body_of(g)["id"];
+    auto l = c.Post("/v1/libraries", example("tictactoe/library.json"), "application/json");
+    ASSERT_TRUE(l);
+    ASSERT_EQ(l->status, 201) << l->body;
+    library_id = body_of(l)["id"];
+    auto s = c.Post("/v1/sequences", example("tictactoe/requests/stone0_field6.json"), "application/json");
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->status, 201) << s->body;
+    sequence_url = s->get_header_value("Location");
+    sequence = body_of(s);
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+    EXPECT_NE(server.log().find("\"msg\":\"stopped\""), std::string::npos);
+  }
+  {
+    ServerProcess server(dir);
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    auto g = c.Get("/v1/grammars/tictactoe");
+    ASSERT_TRUE(g);
+    EXPECT_EQ(g->status, 200);
+    EXPECT_EQ(body_of(g)["id"], grammar_id);
+    auto l = c.Get("/v1/libraries/" + library_id);
+    ASSERT_TRUE(l);
+    EXPECT_EQ(l->status, 200);
+    auto s = c.Get(sequence_url);
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->status, 200);
+    EXPECT_EQ(body_of(s), sequence);
+    auto again = c.Post("/v1/grammars", example("tictactoe/grammar.txt"), "text/plain");
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->status, 200);
+    // The stored grammar still evaluates after the restart.
+    auto fresh = c.Post("/v1/sequences", example("tictactoe/requests/stone0_field6.json"), "application/json");
+    ASSERT_TRUE(fresh);
+    EXPECT_EQ(fresh->status, 201);
+    EXPECT_EQ(body_of(fresh)["sequences"], sequence["sequences"]);
+    EXPECT_EQ(server.terminate(), 0);
+  }
+  {
+    // A second server on a data directory in use is refused.
+    ServerProcess first(dir);
+    ASSERT_TRUE(first.wait_ready()) << first.log();
+    ServerProcess second(dir);
+    EXPECT_FALSE(second.wait_ready(std::chrono::milliseconds(5000)));
+    EXPECT_NE(second.log().find("in use"), std::string::npos) << second.log();
+    EXPECT_EQ(first.terminate(), 0);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServeAuthTest, WritesNeedTheBearerTokenAndItIsNeverLogged) {
+  const auto dir = make_temp_dir("mpseq-e2e-auth");
+  const std::string token = "s3cret-token-for-e2e";
+  ServerProcess server(dir, {"--cors-origin", "https://ui.example"}, {{"MPSEQ_API_TOKEN", token}});
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  httplib::Client c("127.0.0.1", server.port());
+  auto anonymous = c.Post("/v1/grammars", kGrammarText, "text/plain");
+  expect_problem(anonymous, 401);
+  EXPECT_EQ(anonymous->get_header_value("WWW-Authenticate").rfind("Bearer", 0), 0u);
+  expect_problem(c.Post("/v1/grammars", {{"Authorization", "Basic " + token}}, kGrammarText, "text/plain"), 401);
+  auto wrong = c.Post("/v1/grammars", {{"Authorization", "Bearer " + token + "x"}}, kGrammarText, "text/plain");
+  expect_problem(wrong, 401);
+  auto right = c.Post("/v1/grammars", {{"Authorization", "Bearer " + token}}, kGrammarText, "text/plain");
+  ASSERT_TRUE(right);
+  EXPECT_EQ(right->status, 201) << right->body;
+  auto read = c.Get("/v1/grammars");
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->status, 200) << "reads are open unless --auth-reads";
+  auto del = c.Delete("/v1/grammars/e2e_toy");
+  expect_problem(del, 401);
+  // CORS: the allowed origin gets the headers, another gets none (and its preflight is refused).
+  auto allowed = c.Get("/healthz", {{"Origin", "https://ui.example"}});
+  ASSERT_TRUE(allowed);
+  EXPECT_EQ(allowed->get_header_value("Access-Control-Allow-Origin"), "https://ui.example");
+  auto other = c.Get("/healthz", {{"Origin", "https://evil.example"}});
+  ASSERT_TRUE(other);
+  EXPECT_FALSE(other->has_header("Access-Control-Allow-Origin"));
+  auto preflight = c.Options("/v1/grammars", {{"Origin", "https://evil.example"}, {"Access-Control-Request-Method", "POST"}});
+  ASSERT_TRUE(preflight);
+  EXPECT_EQ(preflight->status, 403);
+  auto good_preflight =
+      c.Options("/v1/grammars", {{"Origin", "https://ui.example"}, {"Access-Control-Request-Method", "POST"}});
+  ASSERT_TRUE(good_preflight);
+  EXPECT_EQ(good_preflight->status, 204);
+  EXPECT_NE(good_preflight->get_header_value("Access-Control-Allow-Headers").find("Authorization"), std::string::npos);
+  EXPECT_EQ(server.terminate(), 0);
+  EXPECT_EQ(server.log().find(token), std::string::npos) << "the token leaked into the log";
+  EXPECT_NE(server.log().find("<redacted>"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServeAuthTest, AuthReadsAndTokenFile) {
+  const auto dir = make_temp_dir("mpseq-e2e-authreads");
+  const auto token_file = dir + "/token";
+  std::ofstream(token_file) << "file-token\n";
+  ServerProcess server(dir + "/data", {"--api-token-file", token_file, "--auth-reads"});
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  httplib::Client c("127.0.0.1", server.port());
+  expect_problem(c.Get("/v1/grammars"), 401);
+  auto ok = c.Get("/v1/grammars", {{"Authorization", "Bearer file-token"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  auto health = c.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200) << "health stays open for probes";
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServeDrainTest, SigtermFinishesInFlightWorkThenStops) {
+  const auto dir = make_temp_dir("mpseq-e2e-drain");
+  std::string job_url;
+  {
+    ServerProcess server(dir, {"--preload", source_dir() + "/examples/tictactoe"});
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    auto request = json::parse(example("tictactoe/requests/stone0_field6.json"));
+    request["wait"] = false;
+    auto job = c.Post("/v1/sequences", request.dump(), "application/json");
+    ASSERT_TRUE(job);
+    ASSERT_EQ(job->status, 202);
+    job_url = job->get_header_value("Location");
+    // SIGTERM right away: the job still finishes and its result reaches the store before exit.
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+    const auto log = server.log();
+    ASSERT_NE(log.find("\"msg\":\"draining\""), std::string::npos);
+    EXPECT_LT(log.find("\"msg\":\"draining\""), log.find("\"msg\":\"stopped\""));
+  }
+  ServerProcess server(dir);
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  httplib::Client c("127.0.0.1", server.port());
+  auto result = c.Get(job_url);
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  EXPECT_EQ(body_of(result)["status"], "solved");
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mpseq::e2e

@@ -1,0 +1,184 @@
+// GET /v1/tictactoe/layout and POST /v1/tictactoe/move, in-process: the answers of API.md, the
+// sequence for the chosen stone and field, the fallback to the compiled-in example, and the 4xx
+// problems with their reasons.
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "api/grammar_json.hpp"
+#include "api/library_json.hpp"
+#include "api/tictactoe_handlers.hpp"
+#include "engine/tasks/tictactoe/game.hpp"
+#include "engine/tasks/tictactoe/layout.hpp"
+
+namespace mpseq::tasks::tictactoe {
+namespace {
+
+using nlohmann::json;
+
+std::string read(const std::string& file) {
+  std::ifstream f(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/" + file);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A store holding the example under its name, as `mpseq serve --preload examples/tictactoe` does.
+class ExampleCatalog : public api::Catalog {
+ public:
+  ExampleCatalog() {
+    grammar_ = *api::load_grammar(read("grammar.txt"));
+    library_ = *api::library_from_json(json::parse(read("library.json")));
+  }
+  std::shared_ptr<const grammar::Grammar> grammar(std::string_view name) const override {
+    ++lookups;
+    return name == "tictactoe" ? grammar_ : nullptr;
+  }
+  std::shared_ptr<const primitives::Library> library(std::string_view name) const override {
+    ++lookups;
+    return name == "tictactoe" ? library_ : nullptr;
+  }
+  mutable int lookups = 0;
+
+ private:
+  std::shared_ptr<const grammar::Grammar> grammar_;
+  std::shared_ptr<const primitives::Library> library_;
+};
+
+api::Response move(const json& body, const api::Context& ctx = {}) {
+  api::Request r;
+  r.body = body.dump();
+  return api::handle_tictactoe_move(r, ctx);
+}
+
+TEST(TicTacToeHandlers, LayoutListsFieldsStonesAndHomeWithLabels) {
+  const auto r = api::handle_tictactoe_layout(api::Request{});
+  ASSERT_EQ(r.status, 200);
+  const json j = json::parse(r.body);
+  const Layout layout = standard_layout();
+  ASSERT_EQ(j["fields"].size(), 9u);
+  for (int f = 0; f < 9; ++f) {
+    EXPECT_EQ(j["fields"][f]["label"], std::to_string(f));
+    EXPECT_DOUBLE_EQ(j["fields"][f]["point"]["x"].get<double>(), layout.fields[f].at.x);
+    EXPECT_DOUBLE_EQ(j["fields"][f]["point"]["y"].get<double>(), layout.fields[f].at.y);
+    EXPECT_EQ(j["fields"][f]["row"], f / 3);
+    EXPECT_EQ(j["fields"][f]["column"], f % 3);
+  }
+  ASSERT_EQ(j["stones"].size(), layout.stones.size());
+  for (std::size_t s = 0; s < layout.stones.size(); ++s) {
+    EXPECT_EQ(j["stones"][s]["label"], layout.stones[s].label);
+    EXPECT_EQ(j["stones"][s]["part"], layout.stones[s].part == PilePart::near ? "near" : "far");
+  }
+  EXPECT_DOUBLE_EQ(j["home"]["gripper"].get<double>(), layout.home.gripper);
+}
+
+void expect_consistent_move(const json& body, const json& answer) {
+  const Board before = *Board::parse(body["board"].get<std::string>());
+  const int field = answer["field"];
+  const auto best = best_robot_fields(before);
+  EXPECT_NE(std::find(best.begin(), best.end(), field), best.end()) << "an optimal field";
+  EXPECT_EQ(answer["board"], before.with(field, Cell::robot).str());
+  const json& seq = answer["sequence"];
+  ASSERT_EQ(seq["status"], "solved") << seq.dump();
+  const json& steps = seq["sequences"][0]["steps"];
+  ASSERT_EQ(steps.size(), 5u);
+  EXPECT_EQ(steps[0]["consumed"][0]["keyword"], "stone");
+  EXPECT_EQ(steps[0]["consumed"][0]["label"], answer["stone"]);
+  EXPECT_EQ(steps[2]["consumed"][0]["keyword"], "field");
+  EXPECT_EQ(steps[2]["consumed"][0]["label"], std::to_string(field));
+  const std::string pick = steps[0]["primitive"];
+  const bool near = answer["stone"] == "0" || answer["stone"] == "1";
+  EXPECT_EQ(pick, near ? "pick_near" : "pick_far");
+}
+
+TEST(TicTacToeHandlers, MoveWithoutACatalogUsesTheCompiledInExample) {
+  const json body = {{"board", "X........"}, {"seed", 1}};
+  const auto r = move(body);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json answer = json::parse(r.body);
+  expect_consistent_move(body, answer);
+  EXPECT_EQ(answer["outcome"], "ongoing");
+  EXPECT_EQ(answer["stones"].size(), 4u);
+  // Reproducible: the same body gives the same answer (all but the measured time).
+  json again = json::parse(move(body).body), first = answer;
+  again["sequence"]["stats"].erase("elapsed_ms");
+  first["sequence"]["stats"].erase("elapsed_ms");
+  EXPECT_TRUE(again == first) << "a second move with the same seed differs";
+}
+
+TEST(TicTacToeHandlers, MoveUsesTheCatalogsGrammarAndLibraryByName) {
+  ExampleCatalog catalog;
+  api::Context ctx;
+  ctx.catalog = &catalog;
+  const json body = {{"board", "X.O.X...."}, {"seed", 5}, {"stones", {"1", "2", "3", "4"}}};
+  const auto r = move(body, ctx);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json answer = json::parse(r.body);
+  expect_consistent_move(body, answer);
+  EXPECT_EQ(answer["field"], 8) << "the only move that blocks X's diagonal";
+  EXPECT_GT(catalog.lookups, 2) << "the handler and the sequence evaluation both asked the catalog";
+  // The same move without the catalog (the compiled-in files) gives the same sequence.
+  EXPECT_TRUE(json::parse(move(body).body)["sequence"]["sequences"] == answer["sequence"]["sequences"]);
+}
+
+TEST(TicTacToeHandlers, EveryStoneCanBeTheOneTaken) {
+  std::set<std::string> seen;
+  for (const char* s : {"0", "1", "2", "3", "4"}) {
+    const json body = {{"board", "XO..X...."}, {"seed", 3}, {"stones", {s}}};
+    const auto r = move(body);
+    ASSERT_EQ(r.status, 200) << r.body;
+    const json answer = json::parse(r.body);
+    EXPECT_EQ(answer["stone"], s);
+    expect_consistent_move(body, answer);
+    seen.insert(answer["stone"]);
+    EXPECT_TRUE(answer["stones"].empty());
+  }
+  EXPECT_EQ(seen.size(), 5u);
+}
+
+TEST(TicTacToeHandlers, AWinningMoveEndsTheGame) {
+  const auto r = move({{"board", "XX.OO.X.."}, {"seed", 2}, {"stones", {"2", "3", "4"}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json answer = json::parse(r.body);
+  EXPECT_EQ(answer["field"], 5);
+  EXPECT_EQ(answer["outcome"], "robot_won");
+}
+
+void expect_problem(const json& body, int status, const std::string& words,
+                    const std::string& pointer = "/board") {
+  const auto r = move(body);
+  EXPECT_EQ(r.status, status) << body.dump() << " -> " << r.body;
+  EXPECT_EQ(r.content_type, "application/problem+json");
+  const json p = json::parse(r.body);
+  EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << p.dump();
+  ASSERT_FALSE(p["errors"].empty());
+  EXPECT_EQ(p["errors"][0]["pointer"], pointer);
+}
+
+TEST(TicTacToeHandlers, FinishedImpossibleAndMalformedBoardsAre4xxWithTheReason) {
+  expect_problem({{"board", "XXXOO...."}}, 409, "game is over");
+  expect_problem({{"board", "XOXXOOOXX"}}, 409, "board is full");
+  expect_problem({{"board", "XXX......"}}, 422, "impossible");
+  expect_problem({{"board", "OOOXX.XX."}}, 422, "O already has three");
+  expect_problem({{"board", "XO......."}}, 422, "person's turn");
+  expect_problem({{"board", "X.O"}}, 422, "9 cells");
+  expect_problem({{"board", "X.Oz....."}}, 422, "field 3");
+  expect_problem({{"seed", 1}}, 422, "required");
+  expect_problem({{"board", 12}}, 422, "required");
+  expect_problem({{"board", "X........"}, {"seed", -1}}, 422, "integer", "/seed");
+  expect_problem({{"board", "X........"}, {"stones", {"1", "1"}}}, 422, "twice", "/stones/1");
+  expect_problem({{"board", "X........"}, {"stones", {"9"}}}, 422, "not a stone", "/stones/0");
+  expect_problem({{"board", "X........"}, {"stones", json::array()}}, 409, "no stone", "/stones");
+  expect_problem({{"board", "X........"}, {"colour", "red"}}, 422, "unknown member", "/colour");
+  api::Request truncated;
+  truncated.body = "{\"board\": ";
+  const auto r = api::handle_tictactoe_move(truncated, {});
+  EXPECT_EQ(r.status / 100, 4) << r.body;
+}
+
+}  // namespace
+}  // namespace mpseq::tasks::tictactoe
