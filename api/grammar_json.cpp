@@ -4,6 +4,7 @@
 #include <set>
 
 #include "api/json_body.hpp"
+#include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/limits.hpp"
 #include "engine/grammar/names.hpp"
 #include "engine/grammar/nltk_import.hpp"
@@ -15,6 +16,18 @@ namespace {
 
 using nlohmann::json;
 namespace limits = grammar::limits;
+
+constexpr std::size_t kMaxStatements = 256;      // as the text notation
+constexpr std::size_t kMaxDeclarations = 65536;
+
+json value_to_json(const grammar::Value& v) {
+  switch (v.type) {
+    case grammar::ValueType::integer: return v.i;
+    case grammar::ValueType::real: return v.r;
+    case grammar::ValueType::boolean: return v.b;
+  }
+  return nullptr;
+}
 
 Error invalid_with(const std::string& what, std::vector<Problem> problems,
                    ErrorCode code = ErrorCode::invalid_input) {
@@ -34,8 +47,9 @@ class SpecReader {
       return invalid_with("invalid grammar", {{"", "a grammar is a JSON object with \"rules\""}});
     for (const auto& [key, value] : j.items()) {
       (void)value;
-      if (key != "name" && key != "start" && key != "rules" && key != "terminals" && key != "id")
-        add(pointer_append("", key), "unknown member; a grammar has name, start, rules and terminals");
+      if (key != "name" && key != "start" && key != "rules" && key != "terminals" && key != "id" &&
+          key != "attributes")
+        add(pointer_append("", key), "unknown member; a grammar has name, start, rules, terminals and attributes");
     }
     if (j.contains("name")) read_grammar_name(j["name"]);
     if (j.contains("rules"))
@@ -44,6 +58,7 @@ class SpecReader {
       add("/rules", "is required");
     if (j.contains("start")) read_start(j["start"]);
     if (j.contains("terminals")) read_terminals(j["terminals"]);
+    if (j.contains("attributes")) read_attributes(j["attributes"]);
     if (!problems_.empty()) return invalid_with("invalid grammar", std::move(problems_), code_);
     if (!j.contains("start")) spec_.start = grammar::effective_start(spec_);
     return std::move(spec_);
@@ -94,8 +109,8 @@ class SpecReader {
       rule.where_p = pointer_append(at, "p");
       for (const auto& [key, value] : r.items()) {
         (void)value;
-        if (key != "lhs" && key != "rhs" && key != "p")
-          add(pointer_append(at, key), "unknown member; a rule has lhs, rhs and p");
+        if (key != "lhs" && key != "rhs" && key != "p" && key != "assign" && key != "conditions")
+          add(pointer_append(at, key), "unknown member; a rule has lhs, rhs, p, assign and conditions");
       }
       if (!r.contains("lhs"))
         add(pointer_append(at, "lhs"), "is required");
@@ -124,11 +139,149 @@ class SpecReader {
         else
           rule.p = p.get<double>();
       }
+      if (r.contains("assign")) read_assignments(r["assign"], pointer_append(at, "assign"), rule);
+      if (r.contains("conditions")) read_conditions(r["conditions"], pointer_append(at, "conditions"), rule);
       if (symbols.size() > limits::kMaxSymbols) {
         limit("/rules", "more than " + std::to_string(limits::kMaxSymbols) + " distinct symbols");
         return;
       }
       spec_.rules.push_back(std::move(rule));
+    }
+  }
+
+  // An expression's text: a string the expression language can hold (its parser checks the rest).
+  bool read_expression(const json& j, const std::string& where, std::string& out) {
+    if (!j.is_string()) {
+      add(where, "must be a string holding an expression, such as \"A1.max_depth - 1\"");
+      return false;
+    }
+    const auto& s = j.get_ref<const std::string&>();
+    if (s.size() > grammar::kMaxExpressionBytes) {
+      limit(where, "longer than " + std::to_string(grammar::kMaxExpressionBytes) + " bytes");
+      return false;
+    }
+    if (s.empty() || s.front() == ' ' || s.back() == ' ' || s.find_first_of("\t\n\r#") != std::string::npos) {
+      add(where, s.empty() ? "is empty" : "must not be empty, start or end with a space, or hold tabs, line breaks or '#'");
+      return false;
+    }
+    out = s;
+    return true;
+  }
+
+  void read_assignments(const json& j, const std::string& at, grammar::RuleSpec& rule) {
+    if (!j.is_array()) return add(at, "must be an array of {\"target\", \"value\"}");
+    if (j.size() > kMaxStatements) return limit(at, "more than " + std::to_string(kMaxStatements) + " assignments");
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      const std::string where = pointer_append(at, k);
+      const json& a = j[k];
+      if (!a.is_object()) {
+        add(where, "must be an object {\"target\": \"A2.depth\", \"value\": \"A1.depth + 1\"}");
+        continue;
+      }
+      for (const auto& [key, value] : a.items()) {
+        (void)value;
+        if (key != "target" && key != "value") add(pointer_append(where, key), "unknown member; an assignment has target and value");
+      }
+      grammar::AttributeAssignment out;
+      out.where = pointer_append(where, "target");
+      out.where_expression = pointer_append(where, "value");
+      bool ok = true;
+      if (!a.contains("target")) {
+        add(out.where, "is required");
+        ok = false;
+      } else if (!a["target"].is_string() || a["target"].get_ref<const std::string&>().empty() ||
+                 a["target"].get_ref<const std::string&>().size() > 2 * limits::kMaxNameBytes) {
+        add(out.where, "must be a reference such as \"A2.max_depth\"");
+        ok = false;
+      } else {
+        out.target = a["target"].get<std::string>();
+        for (char c : out.target)
+          if (!(grammar::is_name_char(c) || c == '$')) {
+            add(out.where, "must be a reference such as \"A2.max_depth\" (names, '.' and '$' only)");
+            ok = false;
+            break;
+          }
+      }
+      if (!a.contains("value")) {
+        add(out.where_expression, "is required");
+        ok = false;
+      } else {
+        ok = read_expression(a["value"], out.where_expression, out.expression) && ok;
+      }
+      if (ok) rule.assignments.push_back(std::move(out));
+    }
+  }
+
+  void read_conditions(const json& j, const std::string& at, grammar::RuleSpec& rule) {
+    if (!j.is_array()) return add(at, "must be an array of expressions");
+    if (j.size() > kMaxStatements) return limit(at, "more than " + std::to_string(kMaxStatements) + " conditions");
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      grammar::AttributeCondition c;
+      c.where = pointer_append(at, k);
+      if (read_expression(j[k], c.where, c.expression)) rule.conditions.push_back(std::move(c));
+    }
+  }
+
+  void read_attributes(const json& j) {
+    if (!j.is_array()) return add("/attributes", "must be an array of attribute declarations");
+    if (j.size() > kMaxDeclarations)
+      return limit("/attributes", "more than " + std::to_string(kMaxDeclarations) + " declarations");
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      const std::string at = pointer_append("/attributes", k);
+      const json& d = j[k];
+      if (!d.is_object()) {
+        add(at, "must be an object {\"symbol\", \"name\", \"direction\", \"type\", \"initial\"?}");
+        continue;
+      }
+      for (const auto& [key, value] : d.items()) {
+        (void)value;
+        if (key != "symbol" && key != "name" && key != "direction" && key != "type" && key != "initial")
+          add(pointer_append(at, key), "unknown member; a declaration has symbol, name, direction, type and initial");
+      }
+      grammar::AttributeDeclaration out;
+      out.where = at;
+      bool ok = true;
+      for (const char* key : {"symbol", "name", "direction", "type"})
+        if (!d.contains(key)) {
+          add(pointer_append(at, key), "is required");
+          ok = false;
+        }
+      if (!ok) continue;
+      ok = read_name(d["symbol"], pointer_append(at, "symbol"), out.symbol);
+      if (!d["name"].is_string())
+        ok = (add(pointer_append(at, "name"), "must be a string"), false);
+      else
+        out.name = d["name"].get<std::string>();
+      const std::string direction = d["direction"].is_string() ? d["direction"].get<std::string>() : "";
+      if (direction == "inherited")
+        out.direction = grammar::AttributeDirection::inherited;
+      else if (direction == "synthesized")
+        out.direction = grammar::AttributeDirection::synthesized;
+      else
+        ok = (add(pointer_append(at, "direction"), "must be \"inherited\" or \"synthesized\""), false);
+      auto type = d["type"].is_string() ? grammar::value_type_named(d["type"].get<std::string>()) : std::nullopt;
+      if (!type) {
+        add(pointer_append(at, "type"), "must be \"int\", \"real\" or \"bool\"");
+        continue;
+      }
+      out.type = *type;
+      if (d.contains("initial")) {
+        const json& v = d["initial"];
+        const std::string vat = pointer_append(at, "initial");
+        if (out.type == grammar::ValueType::boolean && v.is_boolean())
+          out.initial = grammar::Value::boolean(v.get<bool>());
+        else if (out.type == grammar::ValueType::integer && v.is_number_integer() &&
+                 (v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT64_MAX) : true))
+          out.initial = grammar::Value::integer(v.get<std::int64_t>());
+        else if (out.type == grammar::ValueType::real && v.is_number() && std::isfinite(v.get<double>()))
+          out.initial = grammar::Value::real(v.get<double>());
+        else
+          ok = (add(vat, std::string("must be ") + (out.type == grammar::ValueType::integer ? "an int" : "a ") +
+                             (out.type == grammar::ValueType::integer ? "" : grammar::to_string(out.type)) +
+                             ", the attribute's type"),
+                false);
+      }
+      if (ok) spec_.attributes.push_back(std::move(out));
     }
   }
 
@@ -230,14 +383,39 @@ Expected<grammar::GrammarSpec> grammar_spec_from_json(const nlohmann::json& json
 
 nlohmann::json grammar_to_json(const grammar::GrammarSpec& spec) {
   json rules = json::array();
-  for (const auto& r : spec.rules) rules.push_back({{"lhs", r.lhs}, {"rhs", r.rhs}, {"p", r.p}});
+  for (const auto& r : spec.rules) {
+    json rule = {{"lhs", r.lhs}, {"rhs", r.rhs}, {"p", r.p}};
+    // User attributes only where there are some, so plain grammars keep their content hashes.
+    if (!r.assignments.empty()) {
+      json assign = json::array();
+      for (const auto& a : r.assignments) assign.push_back({{"target", a.target}, {"value", a.expression}});
+      rule["assign"] = std::move(assign);
+    }
+    if (!r.conditions.empty()) {
+      json conditions = json::array();
+      for (const auto& c : r.conditions) conditions.push_back(c.expression);
+      rule["conditions"] = std::move(conditions);
+    }
+    rules.push_back(std::move(rule));
+  }
   json terminals = json::object();
   for (const auto& [name, attributes] : spec.terminals)
     terminals[name] = {{"primitive", attributes.primitive}, {"keywords", attributes.keywords}};
-  return {{"name", spec.name},
-          {"start", grammar::effective_start(spec)},
-          {"rules", std::move(rules)},
-          {"terminals", std::move(terminals)}};
+  json out = {{"name", spec.name},
+              {"start", grammar::effective_start(spec)},
+              {"rules", std::move(rules)},
+              {"terminals", std::move(terminals)}};
+  if (!spec.attributes.empty()) {
+    json attributes = json::array();
+    for (const auto& d : spec.attributes) {
+      json decl = {{"symbol", d.symbol}, {"name", d.name}, {"direction", grammar::to_string(d.direction)},
+                   {"type", grammar::to_string(d.type)}};
+      if (d.initial) decl["initial"] = value_to_json(*d.initial);
+      attributes.push_back(std::move(decl));
+    }
+    out["attributes"] = std::move(attributes);
+  }
+  return out;
 }
 
 std::string grammar_to_text(const grammar::GrammarSpec& spec) {
@@ -313,6 +491,13 @@ nlohmann::json derivation_to_json(const grammar::Grammar& g, const grammar::Deri
       out["kind"] = "nonterminal";
       out["rule"] = *node.rule;
       out["p"] = node.p;
+      if (const auto* program = g.attributes(); program && !node.attributes.empty()) {
+        json values = json::object();
+        const auto declared = program->attributes_of(node.symbol);
+        for (std::size_t k = 0; k < declared.size() && k < node.attributes.size(); ++k)
+          values[declared[k].name] = value_to_json(node.attributes[k]);
+        out["attributes"] = std::move(values);
+      }
       json children = json::array();
       for (auto c : node.children) children.push_back(std::move(built[c]));
       out["children"] = std::move(children);

@@ -12,6 +12,7 @@
 #include "api/library_json.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/evaluation/evaluate.hpp"
+#include "engine/grammar/attribute_program.hpp"
 
 namespace mpseq::api {
 
@@ -276,6 +277,18 @@ json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& step
       node["rule"] = *n.rule;
       node["alternative"] = g.rule(*n.rule).alternative;
     }
+    // User attributes (docs/attributes.md): their values when the node was done.
+    if (const auto* program = g.attributes(); program && !n.values.empty()) {
+      json values = json::object();
+      const auto declared = program->attributes_of(n.symbol);
+      for (std::size_t k = 0; k < declared.size() && k < n.values.size(); ++k) {
+        const auto& v = n.values[k];
+        values[declared[k].name] = v.type == grammar::ValueType::integer ? json(v.i)
+                                   : v.type == grammar::ValueType::real  ? json(v.r)
+                                                                         : json(v.b);
+      }
+      node["attributes"]["values"] = std::move(values);
+    }
     if (n.terminal && n.step >= 0) {
       const auto& step = steps[static_cast<std::size_t>(n.step)];
       node["step"] = n.step;
@@ -308,6 +321,8 @@ const char* assertion_name(evaluation::Failure::Assertion a) {
       return "viapoints_empty";
     case A::max_depth:
       return "max_depth";
+    case A::attribute_condition:
+      return "attribute_condition";
   }
   return "unknown";
 }

@@ -7,6 +7,7 @@
 
 #include "engine/evaluation/request.hpp"
 #include "engine/evaluation/result.hpp"
+#include "engine/grammar/attribute_program.hpp"
 #include "engine/primitives/point.hpp"
 
 namespace mpseq::evaluation {
@@ -15,6 +16,9 @@ struct AttributeState {
   primitives::Point transition;  // no dimensions: the robot may start anywhere
   std::uint32_t viapoints_used = 0;
   std::vector<std::uint32_t> targets_used;  // per Request::targets entry
+  // User attributes (grammar::AttributeProgram): the frames of the open nonterminals, root first.
+  // Empty for a plain grammar.
+  std::vector<grammar::AttributeProgram::Frame> frames;
 
   static AttributeState initial(const Request& request);
   AttributeSummary summary(const Request& request) const;

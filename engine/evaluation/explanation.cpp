@@ -151,6 +151,16 @@ void Explanation::viapoints_left(std::uint32_t index, std::uint32_t progress, co
   }
 }
 
+void Explanation::attribute_failed(grammar::SymbolId nonterminal, const std::string& reason,
+                                   std::uint32_t progress, const SymbolPath& path) {
+  auto [it, fresh] = attribute_reasons_.try_emplace(reason, static_cast<int>(attribute_reasons_.size()));
+  (void)fresh;
+  Failure& f = entry({6, static_cast<int>(nonterminal), it->second, 0, 0}, Failure::Assertion::attribute_condition,
+                     progress, path);
+  f.terminal = grammar_.symbol_name(nonterminal);
+  f.label = reason;
+}
+
 void Explanation::depth_cut(grammar::SymbolId symbol, std::uint32_t progress, const SymbolPath& path) {
   Failure& f = entry({5, static_cast<int>(symbol), 0, 0, 0}, Failure::Assertion::max_depth, progress, path);
   f.terminal = grammar_.symbol_name(symbol);
@@ -216,6 +226,8 @@ std::string Explanation::describe(const Failure& f) const {
     case Failure::Assertion::max_depth:
       return "derivations of " + f.terminal + " were cut at the recursion bound of " +
              std::to_string(request_.options.max_depth) + " levels (max_depth)";
+    case Failure::Assertion::attribute_condition:
+      return "a rule of " + f.terminal + " cannot be used: " + f.label;
   }
   return "an assert failed";
 }

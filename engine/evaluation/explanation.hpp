@@ -33,6 +33,10 @@ class Explanation {
   void viapoints_left(std::uint32_t index, std::uint32_t progress, const SymbolPath& path);
   // The recursion bound cut the derivation at nonterminal `symbol`.
   void depth_cut(grammar::SymbolId symbol, std::uint32_t progress, const SymbolPath& path);
+  // A user attribute statement of a rule of `nonterminal` failed (attribute_program.hpp): a condition
+  // was false, or an expression hit a run-time error.
+  void attribute_failed(grammar::SymbolId nonterminal, const std::string& reason, std::uint32_t progress,
+                        const SymbolPath& path);
 
   bool empty() const { return entries_.empty(); }
   // Most specific first, each with its sentence.
@@ -56,6 +60,7 @@ class Explanation {
   std::map<Key, std::uint64_t> order_;
   std::map<Key, std::vector<grammar::SymbolId>> tried_;     // terminals that failed it, in symbol order
   std::map<std::uint32_t, Failure> closest_viapoint_miss_;  // via-point index → closest miss
+  std::map<std::string, int> attribute_reasons_;            // reason → its number in keys
 };
 
 std::string format_point(const primitives::Point& point, const std::vector<std::string>& dims);

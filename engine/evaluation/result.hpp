@@ -58,6 +58,7 @@ struct TreeNode {
   AttributeSummary in, out;
   int step = -1;                        // terminals: index into Sequence::steps
   std::vector<std::uint32_t> children;  // indices into Sequence::tree
+  std::vector<grammar::Value> values;   // nonterminals: user attribute values, as declared
 };
 
 struct Sequence {
@@ -76,6 +77,7 @@ struct Failure {
     reachable_transition,  // the primitive cannot start where the previous one ended
     viapoints_empty,       // a complete derivation left via-points unvisited
     max_depth,             // the recursion bound cut a derivation short
+    attribute_condition,   // a user attribute condition failed or its expression could not be evaluated
   };
   Assertion assertion = Assertion::reachable_target;
   std::vector<std::string> symbol_path;  // start symbol … failing symbol (first occurrence)

@@ -9,7 +9,40 @@
 namespace mpseq::evaluation {
 
 Search::Search(const SearchModel& model, Budget& budget, Explanation& explanation, Stats& stats)
-    : model_(model), budget_(budget), explanation_(explanation), stats_(stats) {}
+    : model_(model),
+      program_(model.grammar.attributes()),
+      budget_(budget),
+      explanation_(explanation),
+      stats_(stats) {}
+
+bool Search::attribute_check(const grammar::AttributeProgram::Verdict& verdict, grammar::SymbolId symbol,
+                             const Partial& p, std::uint32_t node) {
+  if (verdict.ok) return true;
+  explanation_.attribute_failed(symbol, verdict.reason, p.steps, [&] { return path(node, symbol); });
+  return false;
+}
+
+bool Search::enter(const Partial& base, grammar::RuleId rule, grammar::AttributeProgram::Frame* frame) {
+  const Cell& c = cells_[base.cont];
+  grammar::AttributeProgram::Frame local;
+  grammar::AttributeProgram::Frame& out = frame ? *frame : local;
+  const auto& frames = base.state.frames;
+  grammar::AttributeProgram::Verdict verdict;
+  if (frames.empty()) {
+    const auto root = program_->root_values(c.symbol);
+    verdict = program_->enter(rule, root, out);
+  } else {
+    verdict = program_->enter(rule, program_->child_values(frames.back()), out);
+  }
+  return attribute_check(verdict, c.symbol, base, c.node);
+}
+
+// A rule whose entry conditions fail is pruned before it expands (and before any draw).
+void Search::prune(const Partial& base, std::vector<grammar::RuleId>& rules) {
+  if (!program_) return;
+  rules.erase(std::remove_if(rules.begin(), rules.end(), [&](grammar::RuleId r) { return !enter(base, r, nullptr); }),
+              rules.end());
+}
 
 void Search::reset() {
   cells_.clear();
@@ -46,11 +79,29 @@ Search::Advance Search::advance(Partial& p) {
     const Cell c = cells_[p.cont];
     stats_.deepest = std::max(stats_.deepest, c.depth);
     if (c.exit) {
-      events_.push_back(Event{Event::Kind::exit, p.last, c.node, c.symbol, 0, 0, p.state});
+      std::vector<grammar::Value> values;
+      if (program_) {
+        auto& frames = p.state.frames;
+        if (!attribute_check(program_->exit(frames.back()), c.symbol, p, events_[c.node].node))
+          return Advance::failed;
+        const auto own = program_->node_values(frames.back());
+        values.assign(own.begin(), own.end());
+        frames.pop_back();
+        if (!frames.empty() &&
+            !attribute_check(program_->after_child(frames.back(), values),
+                             events_[events_[c.node].node].symbol, p, events_[events_[c.node].node].node))
+          return Advance::failed;
+      }
+      events_.push_back(Event{Event::Kind::exit, p.last, c.node, c.symbol, 0, 0, p.state, std::move(values)});
       p.last = static_cast<std::uint32_t>(events_.size() - 1);
       p.cont = c.next;
       continue;
     }
+    // User attributes: the parent assigns this child's inherited values before it starts.
+    if (program_ && !p.state.frames.empty() &&
+        !attribute_check(program_->before_child(p.state.frames.back()), events_[c.node].symbol, p,
+                         events_[c.node].node))
+      return Advance::failed;
     if (grammar.is_nonterminal(c.symbol)) {
       if (c.depth > request.options.max_depth) {
         depth_cut_ = true;
@@ -75,8 +126,12 @@ Search::Advance Search::advance(Partial& p) {
     if (!keep_conditioned_) run.step.conditioned.reset();
     steps_.push_back(StepRecord{std::move(run), next});
     events_.push_back(Event{Event::Kind::terminal, p.last, c.node, c.symbol, 0,
-                            static_cast<std::uint32_t>(steps_.size() - 1), std::move(p.state)});
+                            static_cast<std::uint32_t>(steps_.size() - 1), std::move(p.state), {}});
     p.state = std::move(next);
+    if (program_ && !p.state.frames.empty() &&
+        !attribute_check(program_->after_child(p.state.frames.back(), {}), events_[c.node].symbol, p,
+                         events_[c.node].node))
+      return Advance::failed;
     p.last = static_cast<std::uint32_t>(events_.size() - 1);
     p.cont = c.next;
     ++p.steps;
@@ -88,7 +143,12 @@ Search::Partial Search::expand(const Partial& base, grammar::RuleId rule_id) {
   const Cell c = cells_[base.cont];
   const grammar::Rule& rule = model_.grammar.rule(rule_id);
   Partial child = base;
-  events_.push_back(Event{Event::Kind::enter, base.last, c.node, c.symbol, rule_id, 0, base.state});
+  if (program_) {
+    grammar::AttributeProgram::Frame frame;
+    enter(base, rule_id, &frame);  // pruned before: the entry conditions hold
+    child.state.frames.push_back(std::move(frame));
+  }
+  events_.push_back(Event{Event::Kind::enter, base.last, c.node, c.symbol, rule_id, 0, base.state, {}});
   const auto e = static_cast<std::uint32_t>(events_.size() - 1);
   cells_.push_back(Cell{c.symbol, e, c.depth, c.next, true});
   auto cont = static_cast<std::uint32_t>(cells_.size() - 1);
@@ -176,6 +236,7 @@ Search::Outcome Search::first(Random& rng, Sequence& out) {
       Choice choice;
       const auto rules = model_.grammar.rules_of(cells_[cur.cont].symbol);
       choice.left.assign(rules.begin(), rules.end());
+      prune(cur, choice.left);
       choice.base = std::move(cur);
       choice.cells_mark = cells_.size();
       choice.events_mark = events_.size();
@@ -242,6 +303,7 @@ Search::Outcome Search::best(std::size_t k, std::vector<Sequence>& out) {
     }
     for (grammar::RuleId r : model_.grammar.rules_of(cells_[p.cont].symbol)) {
       if (!budget_.spend()) return Outcome::stopped;
+      if (program_ && !enter(p, r, nullptr)) continue;
       push(expand(p, r));
     }
   }
@@ -271,6 +333,7 @@ Sequence Search::extract(const Partial& p) const {
     const Event& ev = events_[e];
     if (ev.kind == Event::Kind::exit) {
       seq.tree[node_of.at(ev.node)].out = ev.state.summary(request);
+      seq.tree[node_of.at(ev.node)].values = ev.values;
       continue;
     }
     TreeNode node;

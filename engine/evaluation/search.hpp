@@ -63,6 +63,7 @@ class Search {
     grammar::RuleId rule;
     std::uint32_t step;    // terminal: index into steps_
     AttributeState state;  // enter/terminal: in; exit: out
+    std::vector<grammar::Value> values;  // exit: the node's user attribute values
   };
   struct StepRecord {
     TerminalRun run;
@@ -87,6 +88,12 @@ class Search {
 
   void reset();
   Advance advance(Partial& p);
+  // User attributes: whether `rule` may expand the nonterminal at the head of base.cont (its entry
+  // conditions, on the inherited values), and the frame it starts with.
+  bool enter(const Partial& base, grammar::RuleId rule, grammar::AttributeProgram::Frame* frame);
+  void prune(const Partial& base, std::vector<grammar::RuleId>& rules);
+  bool attribute_check(const grammar::AttributeProgram::Verdict& verdict, grammar::SymbolId symbol,
+                       const Partial& p, std::uint32_t node);
   Partial expand(const Partial& base, grammar::RuleId rule);
   Partial start(const Partial& root, grammar::SymbolId symbol);
   Next try_next(Choice& choice, Random& rng, Partial& out);
@@ -95,6 +102,7 @@ class Search {
   Sequence extract(const Partial& p) const;
 
   const SearchModel& model_;
+  const grammar::AttributeProgram* program_;  // null for a plain grammar
   Budget& budget_;
   Explanation& explanation_;
   Stats& stats_;

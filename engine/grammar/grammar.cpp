@@ -1,5 +1,6 @@
 #include "engine/grammar/grammar.hpp"
 
+#include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/validation.hpp"
 
 namespace mpseq::grammar {
@@ -47,6 +48,7 @@ Expected<Grammar> Grammar::build(GrammarSpec spec) {
     auto it = spec.terminals.find(g.names_[s]);
     g.terminal_attributes_[s] = it != spec.terminals.end() ? it->second : TerminalAttributes{g.names_[s], {}};
   }
+  g.attributes_ = AttributeProgram::compile(spec, g);
   g.spec_ = std::move(spec);
   return g;
 }

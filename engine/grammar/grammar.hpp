@@ -4,6 +4,7 @@
 // shared read-only between threads.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/expected.hpp"
+#include "engine/grammar/expression.hpp"
 
 namespace mpseq::grammar {
 
@@ -27,13 +29,51 @@ struct TerminalAttributes {
   bool operator==(const TerminalAttributes&) const = default;
 };
 
+// User-defined attributes (docs/attributes.md, the paper's eq. (3)), as written: declarations on
+// nonterminals, and on each rule assignments `A2.max_depth = A1.max_depth - 1` and conditions
+// `cond(A1.max_depth > 0)`. Expressions are kept as their text; attribute_program.hpp checks and
+// compiles them.
+enum class AttributeDirection { inherited, synthesized };
+const char* to_string(AttributeDirection direction);
+
+struct AttributeDeclaration {
+  std::string symbol;  // a nonterminal
+  std::string name;
+  AttributeDirection direction = AttributeDirection::inherited;
+  ValueType type = ValueType::integer;
+  std::optional<Value> initial;  // used wherever no rule assigns it (and at the start symbol)
+  Location where;
+  bool operator==(const AttributeDeclaration& o) const {
+    return symbol == o.symbol && name == o.name && direction == o.direction && type == o.type &&
+           initial == o.initial;
+  }
+};
+
+struct AttributeAssignment {
+  std::string target;      // "A2.max_depth", "$1.n"
+  std::string expression;  // "A1.max_depth - 1"
+  Location where;          // of the target
+  Location where_expression;
+  bool operator==(const AttributeAssignment& o) const { return target == o.target && expression == o.expression; }
+};
+
+struct AttributeCondition {
+  std::string expression;  // "A1.max_depth > 0"
+  Location where;          // of the expression
+  bool operator==(const AttributeCondition& o) const { return expression == o.expression; }
+};
+
 struct RuleSpec {
   std::string lhs;
   std::vector<std::string> rhs;
   double p = 1.0;
   Location where;       // of the rule as a whole
   Location where_p;     // of its probability
-  bool operator==(const RuleSpec& o) const { return lhs == o.lhs && rhs == o.rhs && p == o.p; }
+  std::vector<AttributeAssignment> assignments;  // user attributes, in the order written
+  std::vector<AttributeCondition> conditions;
+  bool operator==(const RuleSpec& o) const {
+    return lhs == o.lhs && rhs == o.rhs && p == o.p && assignments == o.assignments && conditions == o.conditions;
+  }
 };
 
 struct GrammarSpec {
@@ -43,10 +83,16 @@ struct GrammarSpec {
   std::map<std::string, TerminalAttributes> terminals; // only those with explicit attributes
   std::map<std::string, Location> terminal_where;
   Location where_start;
+  std::vector<AttributeDeclaration> attributes;  // user attributes, in the order declared
   bool operator==(const GrammarSpec& o) const {
-    return name == o.name && start == o.start && rules == o.rules && terminals == o.terminals;
+    return name == o.name && start == o.start && rules == o.rules && terminals == o.terminals &&
+           attributes == o.attributes;
   }
+  // True when the spec declares or uses any user attribute (a plain PCFG otherwise).
+  bool has_user_attributes() const;
 };
+
+class AttributeProgram;
 
 struct Rule {
   RuleId id = 0;
@@ -80,6 +126,9 @@ class Grammar {
   std::vector<SymbolId> terminals() const;
   std::vector<SymbolId> nonterminals() const;
 
+  // The compiled user attributes; null for a plain PCFG (then every path works as without them).
+  const AttributeProgram* attributes() const { return attributes_.get(); }
+
  private:
   GrammarSpec spec_;
   std::vector<std::string> names_;
@@ -88,6 +137,7 @@ class Grammar {
   std::vector<Rule> rules_;
   std::vector<std::vector<RuleId>> rules_of_;
   std::vector<TerminalAttributes> terminal_attributes_;
+  std::shared_ptr<const AttributeProgram> attributes_;
 };
 
 }  // namespace mpseq::grammar

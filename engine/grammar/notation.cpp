@@ -42,6 +42,24 @@ class LineReader {
     return pos_ >= text_.size() ? std::string("the end of the line") : "'" + character_at(text_, pos_) + "'";
   }
   void advance(std::size_t n = 1) { pos_ += n; }
+  void seek(std::size_t at) { pos_ = at; }
+  // Everything left on the line, without trailing space.
+  std::string_view rest() {
+    std::string_view r = text_.substr(std::min(pos_, text_.size()));
+    while (!r.empty() && is_space(r.back())) r.remove_suffix(1);
+    pos_ = text_.size();
+    return r;
+  }
+  // A run of name characters and '$' (an attribute target such as A2.depth or $1.n).
+  std::string_view target() {
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() && (is_name_char(text_[pos_]) || text_[pos_] == '$') &&
+           !(text_[pos_] == '-' && peek_at(pos_ + 1) == '>'))
+      ++pos_;
+    return text_.substr(start, pos_ - start);
+  }
+  bool at(std::string_view s) const { return text_.compare(pos_, s.size(), s) == 0; }
+  char peek_next() const { return peek_at(pos_ + 1); }
 
   bool arrow_here() const {
     return text_.compare(pos_, 2, "->") == 0 || text_.compare(pos_, kUnicodeArrow.size(), kUnicodeArrow) == 0;
@@ -75,7 +93,10 @@ class LineReader {
   std::size_t pos_ = 0;
 };
 
-struct Failure {};  // abandons the rest of a line once its problem is recorded
+struct Failure {};
+
+constexpr std::size_t kMaxStatements = 256;      // assignments, and conditions, of one rule
+constexpr std::size_t kMaxDeclarations = 65536;  // attribute declarations of a grammar  // abandons the rest of a line once its problem is recorded
 
 class NotationParser {
  public:
@@ -87,6 +108,8 @@ class NotationParser {
       try {
         read_line(line);
       } catch (const Failure&) {
+        // The statements under a rule line that failed are not read: they would only repeat it.
+        skip_statements_ = continuation_allowed_ || in_rule_line_;
         continuation_allowed_ = false;
       }
     }
@@ -135,12 +158,17 @@ class NotationParser {
 
   void read_line(const SourceLine& line) {
     LineReader in(line);
+    in_rule_line_ = false;
     if (in.at_end()) return;  // blank or comment only: a continuation may still follow
     if (in.peek() == '@') {
       continuation_allowed_ = false;
+      skip_statements_ = false;
       read_directive(in);
       return;
     }
+    if (read_statement(in)) return;
+    in_rule_line_ = true;
+    skip_statements_ = false;
     if (in.peek() == '|') {
       if (!continuation_allowed_)
         fail(in.where(), "a line starting with '|' continues the rule line above it, but there is none");
@@ -158,6 +186,58 @@ class NotationParser {
     current_lhs_ = lhs;
     read_alternatives(in, lhs);
     continuation_allowed_ = true;
+  }
+
+  // An attribute statement under a rule line: `cond(EXPR)` or `TARGET = EXPR` (attribute_program.hpp
+  // checks them). False, with the reader where it was, when the line is something else.
+  bool read_statement(LineReader& in) {
+    const std::size_t start = in.pos();
+    const std::string where = in.where();
+    bool condition = false;
+    if (in.at("cond")) {
+      in.advance(4);
+      in.skip_space();
+      condition = in.peek() == '(';
+    }
+    std::string target;
+    if (!condition) {
+      in.seek(start);
+      target = std::string(in.target());
+      in.skip_space();
+      if (target.empty() || in.peek() != '=' || in.peek_next() == '=') {
+        in.seek(start);
+        return false;
+      }
+      in.advance();
+    }
+    if (skip_statements_) return true;
+    if (!continuation_allowed_ || spec_.rules.empty())
+      fail(where, std::string(condition ? "a condition" : "an attribute assignment") +
+                      " belongs to the rule line above it, but there is none");
+    RuleSpec& rule = spec_.rules.back();
+    if (condition) {
+      const std::size_t open = in.pos();
+      in.advance();
+      in.skip_space();
+      const std::string body_where = in.where();
+      std::string_view body = in.rest();
+      if (body.empty() || body.back() != ')')
+        fail(in.where(open), "a condition reads 'cond(EXPRESSION)'; the ')' at the end of the line is missing");
+      body.remove_suffix(1);
+      while (!body.empty() && is_space(body.back())) body.remove_suffix(1);
+      if (body.empty()) fail(body_where, "empty condition; write one such as cond(A.n > 0)");
+      if (rule.conditions.size() >= kMaxStatements) fail(where, "too many conditions on one rule");
+      rule.conditions.push_back(AttributeCondition{std::string(body), body_where});
+      return true;
+    }
+    in.skip_space();
+    const std::string expression_where = in.where();
+    std::string_view expression = in.rest();
+    if (expression.empty()) fail(expression_where, "nothing after '='; an expression must follow");
+    if (rule.assignments.size() >= kMaxStatements) fail(where, "too many assignments on one rule");
+    rule.assignments.push_back(
+        AttributeAssignment{std::move(target), std::string(expression), where, expression_where});
+    return true;
   }
 
   void read_alternatives(LineReader& in, const std::string& lhs) {
@@ -319,7 +399,57 @@ class NotationParser {
       spec_.terminal_where[name] = at;
       return;
     }
-    fail(where, "unknown directive '" + std::string(directive) + "'; known: @name, @start, @terminal");
+    if (directive == "@attribute") {
+      AttributeDeclaration d;
+      d.where = where;
+      in.skip_space();
+      d.symbol = checked_name(in, "a nonterminal");
+      in.skip_space();
+      const std::string direction_at = in.where();
+      std::string_view direction = in.word();
+      if (direction == "inherited")
+        d.direction = AttributeDirection::inherited;
+      else if (direction == "synthesized")
+        d.direction = AttributeDirection::synthesized;
+      else
+        fail(direction_at, "expected 'inherited' or 'synthesized', found '" + std::string(direction) +
+                               "'; a declaration reads '@attribute A inherited int max_depth = 3'");
+      in.skip_space();
+      const std::string type_at = in.where();
+      std::string_view type = in.word();
+      auto t = value_type_named(type);
+      if (!t) fail(type_at, "expected a type (int, real or bool), found '" + std::string(type) + "'");
+      d.type = *t;
+      in.skip_space();
+      const std::string name_at = in.where();
+      std::string_view name = in.name();
+      if (name.empty() || name.find('.') != std::string_view::npos || name.find('-') != std::string_view::npos ||
+          (name.front() >= '0' && name.front() <= '9') || name.size() > 64)
+        fail(name_at, "expected an attribute name (letters, digits and '_', starting with a letter or '_')");
+      d.name = std::string(name);
+      if (!in.at_end()) {
+        if (in.peek() != '=') fail(in.where(), "expected '= VALUE' or the end of the line after the name");
+        in.advance();
+        in.skip_space();
+        const std::string value_at = in.where();
+        std::string_view value = in.word();
+        auto v = parse_value(value, d.type);
+        if (!v)
+          fail(value_at, "'" + std::string(value) + "' is not " +
+                             (d.type == ValueType::integer ? "an int" : std::string("a ") + to_string(d.type)) +
+                             " value");
+        d.initial = *v;
+        if (!in.at_end()) fail(in.where(), "unexpected text after the initial value");
+      }
+      if (spec_.attributes.size() >= kMaxDeclarations) {
+        limit_hit_ = true;
+        fail(where, "more than " + std::to_string(kMaxDeclarations) + " attribute declarations");
+      }
+      spec_.attributes.push_back(std::move(d));
+      return;
+    }
+    fail(where, "unknown directive '" + std::string(directive) +
+                    "'; known: @name, @start, @terminal, @attribute");
   }
 
   GrammarSpec spec_;
@@ -328,6 +458,8 @@ class NotationParser {
   std::string current_lhs_;
   std::string name_where_;
   bool continuation_allowed_ = false;
+  bool in_rule_line_ = false;
+  bool skip_statements_ = false;
   bool start_declared_ = false;
   bool limit_hit_ = false;
 };
@@ -368,6 +500,11 @@ std::string print_notation(const GrammarSpec& spec) {
     for (const auto& s : spec.start) out += " " + s;
     out += "\n";
   }
+  for (const auto& d : spec.attributes) {
+    out += "@attribute " + d.symbol + " " + to_string(d.direction) + " " + to_string(d.type) + " " + d.name;
+    if (d.initial) out += " = " + format_value(*d.initial);
+    out += "\n";
+  }
   if (!out.empty()) out += "\n";
 
   auto alternative = [](const RuleSpec& r) {
@@ -379,6 +516,19 @@ std::string print_notation(const GrammarSpec& spec) {
     std::size_t j = i;
     while (j < spec.rules.size() && spec.rules[j].lhs == spec.rules[i].lhs) ++j;
     const std::string& lhs = spec.rules[i].lhs;
+    bool statements = false;
+    for (std::size_t k = i; k < j; ++k)
+      statements = statements || !spec.rules[k].assignments.empty() || !spec.rules[k].conditions.empty();
+    if (statements) {
+      // Statements belong to the rule line above them: one rule a line.
+      for (std::size_t k = i; k < j; ++k) {
+        out += lhs + " -> " + alternative(spec.rules[k]) + "\n";
+        for (const auto& a : spec.rules[k].assignments) out += "  " + a.target + " = " + a.expression + "\n";
+        for (const auto& c : spec.rules[k].conditions) out += "  cond(" + c.expression + ")\n";
+      }
+      i = j;
+      continue;
+    }
     std::string line = lhs + " ->";
     for (std::size_t k = i; k < j; ++k) line += (k == i ? " " : " | ") + alternative(spec.rules[k]);
     if (line.size() <= 100) {

@@ -3,6 +3,14 @@
 // rules with the rule's probability. Reproducible on every machine: sample i of a call with seed s
 // draws from Random::stream(s, i) only, so it does not depend on n or on the other samples.
 // Several start symbols are equally likely.
+//
+// With user attributes (attribute_program.hpp) the draw is the same top-down, left-to-right pass,
+// with the conditions: a rule whose entry conditions fail is left out of the draw (pruned), and a
+// later failure (an assert on synthesized values, a run-time error, the depth bound) backtracks to the
+// most recent rule choice with alternatives left and draws again among those, in proportion to their
+// probabilities, like the evaluation's sample mode. Every draw still comes from the sample's own
+// stream, so samples stay reproducible from the seed. A grammar whose conditions never fail samples
+// exactly the sentences of its plain PCFG.
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +24,7 @@ namespace mpseq::grammar {
 struct SampleOptions {
   std::size_t max_depth = 64;         // nonterminal levels from the root; deeper is an error
   std::size_t max_nodes = 1'000'000;  // nodes of one tree, so a wide tree cannot exhaust memory
+  std::size_t max_attempts = 100'000; // with user attributes: rule choices tried for one sample
 };
 
 inline constexpr std::size_t kMaxSamples = 10'000;       // per call
@@ -29,7 +38,9 @@ struct Sample {
 };
 
 // One sentence. Fails with budget_exhausted, naming the bound, when the derivation grows deeper
-// than max_depth or larger than max_nodes.
+// than max_depth or larger than max_nodes. With user attributes: unsolvable, with the last reason,
+// when no derivation satisfies the conditions; budget_exhausted when the depth bound cut some or
+// max_attempts choices were tried.
 Expected<Sample> sample_one(const Grammar& grammar, Random& random, const SampleOptions& options = {});
 
 // n sentences; sample i uses Random::stream(seed, i). Fails on the first sample that hits a bound.

@@ -1,5 +1,7 @@
 #include "engine/grammar/validation.hpp"
 
+#include "engine/grammar/attribute_program.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -128,7 +130,9 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
       blocking(where_p, "probability " + number(rule.p) + " of a rule of " + quoted(rule.lhs) +
                             " is negative; probabilities lie between 0 and 1");
     auto [it, fresh] = seen.try_emplace({rule.lhs, rule.rhs}, r);
-    if (!fresh) {
+    // Rules alike but for their attribute statements are meant (A -> a A with different conditions).
+    if (!fresh && spec.rules[it->second].assignments == rule.assignments &&
+        spec.rules[it->second].conditions == rule.conditions) {
       std::string body;
       for (const auto& s : rule.rhs) body += " " + s;
       const auto& first = spec.rules[it->second].where;
@@ -152,6 +156,9 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
                    (rules.size() == 1 ? "" : "s") + " of " + quoted(a) + " sum to " + number(sum) +
                    ", not 1; correct them or normalise explicitly (each divided by " + number(sum) + ")");
   }
+
+  // User attributes (attribute_program.hpp): every problem is blocking.
+  for (auto& p : AttributeProgram::check(spec)) blocking(p.where, std::move(p.message));
 
   // Start symbols.
   const auto start = effective_start(spec);
