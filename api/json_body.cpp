@@ -31,10 +31,14 @@ Expected<nlohmann::json> parse_json_body(std::string_view body) {
       return Error{ErrorCode::limit_exceeded,
                    "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels",
                    {Problem{"", "nesting too deep"}}};
-    return Error::at("", std::string("malformed JSON at byte ") + std::to_string(e.byte) + ": " +
-                             (e.id == 101 ? "syntax error" : "parse error"));
+    Error error = Error::at("", std::string("malformed JSON at byte ") + std::to_string(e.byte) + ": " +
+                                    (e.id == 101 ? "syntax error" : "parse error"));
+    error.code = ErrorCode::malformed;
+    return error;
   } catch (const nlohmann::json::exception& e) {
-    return Error::at("", std::string("malformed JSON: ") + e.what());
+    Error error = Error::at("", std::string("malformed JSON: ") + e.what());
+    error.code = ErrorCode::malformed;
+    return error;
   }
   (void)depth;
 }

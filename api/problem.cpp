@@ -22,6 +22,7 @@ Response problem(int status, std::string title, std::string detail, const std::v
 int status_for(const Error& error) {
   switch (error.code) {
     case ErrorCode::invalid_input: return 422;
+    case ErrorCode::malformed: return 400;
     case ErrorCode::not_found: return 404;
     case ErrorCode::limit_exceeded: return 413;
     case ErrorCode::unsolvable: return 422;

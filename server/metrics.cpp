@@ -26,6 +26,11 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                       .Name("mpseq_evaluations_total")
                       .Help("Evaluations by kind and outcome")
                       .Register(*registry_);
+  // Every outcome's series exists from the start at 0, so a dashboard's rate() has a baseline and
+  // an alert on errors does not wait for the first one.
+  for (const char* kind : {"sequence", "tictactoe", "condition", "learn"})
+    for (const char* outcome : {"ok", "solved", "unsolvable", "budget_exhausted", "invalid", "rejected", "cancelled", "deadline", "error"})
+      evaluations_->Add({{"kind", kind}, {"outcome", outcome}});
   evaluation_seconds_ = &prometheus::BuildHistogram()
                              .Name("mpseq_evaluation_duration_seconds")
                              .Help("Time an evaluation ran on the pool")

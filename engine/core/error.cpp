@@ -5,6 +5,7 @@ namespace mpseq {
 const char* to_string(ErrorCode code) {
   switch (code) {
     case ErrorCode::invalid_input: return "invalid_input";
+    case ErrorCode::malformed: return "malformed";
     case ErrorCode::not_found: return "not_found";
     case ErrorCode::limit_exceeded: return "limit_exceeded";
     case ErrorCode::unsolvable: return "unsolvable";

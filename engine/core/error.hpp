@@ -14,7 +14,8 @@ struct Problem {
 };
 
 enum class ErrorCode {
-  invalid_input,    // the caller sent something malformed or inconsistent
+  invalid_input,    // the caller sent something well-formed but invalid or inconsistent
+  malformed,        // the caller sent something that does not parse at all (JSON syntax)
   not_found,        // a named thing does not exist
   limit_exceeded,   // input larger or deeper than the documented limits
   unsolvable,       // a well-formed question without an answer

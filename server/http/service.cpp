@@ -130,7 +130,8 @@ void Service::add_routes() {
               const auto name = m.params.at("name");
               const auto doc = name == "openapi" ? std::nullopt : api::embedded_schema(name + ".json");
               if (!doc)
-                return api::problem(404, "Not Found", "no schema named " + name, {Problem{"", "unknown schema"}});
+                return api::problem(404, "Not Found", "no schema named " + name, {Problem{"", "unknown schema"}},
+                                    m.request_id);
               HttpResponse res;
               res.status = 200;
               res.content_type = "application/schema+json";

@@ -140,7 +140,8 @@ TEST_F(ServeTest, InvalidUploadsArePointedProblems) {
   auto r = c.Post("/v1/grammars", R"({"rules": [{"lhs": "S", "rhs": [], "p": 2}]})", "application/json");
   expect_problem(r, 422);
   bool saw_pointer = false;
-  for (const auto& e : body_of(r)["errors"])
+  const auto problem = body_of(r);
+  for (const auto& e : problem["errors"])
     if (e["pointer"].get<std::string>().rfind("/rules/0", 0) == 0) saw_pointer = true;
   EXPECT_TRUE(saw_pointer) << r->body;
   expect_problem(c.Post("/v1/libraries", "{not json", "application/json"), 400);
@@ -288,8 +289,9 @@ TEST_F(ServeTest, TicTacToe) {
   ASSERT_TRUE(move);
   ASSERT_EQ(move->status, 200) << move->body;
   const auto m = body_of(move);
-  EXPECT_EQ(m["board"].get<std::string>().size(), 9u);
-  EXPECT_EQ(std::count(m["board"].get<std::string>().begin(), m["board"].get<std::string>().end(), 'O'), 1);
+  const auto board = m["board"].get<std::string>();
+  EXPECT_EQ(board.size(), 9u);
+  EXPECT_EQ(std::count(board.begin(), board.end(), 'O'), 1) << board;
   auto bad = c.Post("/v1/tictactoe/move", R"({"board": "XXXXXXXXZ"})", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_GE(bad->status, 400);
