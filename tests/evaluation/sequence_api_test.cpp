@@ -194,7 +194,7 @@ TEST(SequenceApi, BadFieldsAreLocated) {
 TEST(SequenceApi, MalformedJsonIsAProblemNotACrash) {
   Request r;
   r.body = "{\"grammar\": ";
-  EXPECT_EQ(handle_sequence(r, Context{}).status, 422);
+  EXPECT_EQ(handle_sequence(r, Context{}).status, 400);  // not JSON at all: Bad Request, not a schema problem
   r.body = std::string(100, '[') + std::string(100, ']');
   const Response deep = handle_sequence(r, Context{});
   EXPECT_GE(deep.status, 400);
