@@ -6,6 +6,7 @@
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
 #include "engine/evaluation/compatibility.hpp"
+#include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/parser.hpp"
 #include "engine/grammar/sampler.hpp"
 #include "engine/grammar/validation.hpp"
@@ -144,12 +145,21 @@ Response handle_parse(const grammar::Grammar& grammar, const Request& request) {
   if (!result) return problem(result.error(), request.request_id);
   json out = {{"probability", result->probability},
               {"log_probability", log_or_null(result->log_probability)}};
-  if (result->best)
+  if (result->best) {
+    // User attributes (docs/attributes.md): the most probable context-free parse, checked against
+    // the conditions, its tree with the values.
+    grammar::AttributeProgram::Verdict conditions;
+    if (const auto* program = grammar.attributes()) conditions = program->evaluate(grammar, result->best->tree);
     out["best"] = {{"probability", result->best->probability},
                    {"log_probability", result->best->log_probability},
                    {"tree", derivation_to_json(grammar, result->best->tree)}};
-  else
+    if (grammar.attributes()) {
+      out["best"]["conditions"] = {{"hold", conditions.ok}};
+      if (!conditions.ok) out["best"]["conditions"]["reason"] = conditions.reason;
+    }
+  } else {
     out["best"] = nullptr;
+  }
   return json_response(200, dump(out));
 }
 

@@ -58,7 +58,7 @@ struct TreeNode {
   AttributeSummary in, out;
   int step = -1;                        // terminals: index into Sequence::steps
   std::vector<std::uint32_t> children;  // indices into Sequence::tree
-  std::vector<grammar::Value> values;   // nonterminals: user attribute values, as declared
+  std::vector<grammar::Value> values{};  // nonterminals: user attribute values, as declared
 };
 
 struct Sequence {

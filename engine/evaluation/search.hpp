@@ -63,7 +63,7 @@ class Search {
     grammar::RuleId rule;
     std::uint32_t step;    // terminal: index into steps_
     AttributeState state;  // enter/terminal: in; exit: out
-    std::vector<grammar::Value> values;  // exit: the node's user attribute values
+    std::vector<grammar::Value> values{};  // exit: the node's user attribute values
   };
   struct StepRecord {
     TerminalRun run;

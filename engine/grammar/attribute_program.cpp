@@ -23,9 +23,12 @@ bool is_identifier(const std::string& s) {
 
 Value zero(ValueType t) {
   switch (t) {
-    case ValueType::real: return Value::real(0.0);
-    case ValueType::boolean: return Value::boolean(false);
-    default: return Value::integer(0);
+    case ValueType::real:
+      return Value::real(0.0);
+    case ValueType::boolean:
+      return Value::boolean(false);
+    default:
+      return Value::integer(0);
   }
 }
 
@@ -70,7 +73,9 @@ class Analysis {
   }
 
  private:
-  void add(const Location& where, std::string message) { problems.push_back(Problem{where, std::move(message)}); }
+  void add(const Location& where, std::string message) {
+    problems.push_back(Problem{where, std::move(message)});
+  }
   void add_in(const Location& expression_where, std::size_t offset, std::string message) {
     Location at = offset_location(expression_where, offset);
     if (!at.empty() && at.front() == '/') message += " (at character " + std::to_string(offset + 1) + ")";
@@ -108,7 +113,8 @@ class Analysis {
       if (info.initial && d.type == ValueType::real) info.initial = Value::real(info.initial->as_real());
       if (d.direction == AttributeDirection::inherited && !d.initial &&
           std::find(start.begin(), start.end(), d.symbol) != start.end())
-        add(d.where, "inherited attribute " + d.symbol + "." + d.name + " of start symbol " + quoted(d.symbol) +
+        add(d.where, "inherited attribute " + d.symbol + "." + d.name + " of start symbol " +
+                         quoted(d.symbol) +
                          " needs an initial value (as in '= 0'): at the root no rule assigns it");
       declared[d.symbol].push_back(std::move(info));
     }
@@ -122,12 +128,13 @@ class Analysis {
       std::size_t k = 0;
       auto [end, ec] = std::from_chars(occ.data() + 1, occ.data() + occ.size(), k);
       if (occ.size() < 2 || ec != std::errc() || end != occ.data() + occ.size()) {
-        why = quoted(occ) + " is not a position; write $0 for the left side, $1 for the first symbol on the right";
+        why = quoted(occ) +
+              " is not a position; write $0 for the left side, $1 for the first symbol on the right";
         return std::nullopt;
       }
       if (k >= symbols.size()) {
-        why = quoted(occ) + " is beyond the rule " + rule_text(r) + ", which has " + std::to_string(r.rhs.size()) +
-              " symbol" + (r.rhs.size() == 1 ? "" : "s") + " on the right";
+        why = quoted(occ) + " is beyond the rule " + rule_text(r) + ", which has " +
+              std::to_string(r.rhs.size()) + " symbol" + (r.rhs.size() == 1 ? "" : "s") + " on the right";
         return std::nullopt;
       }
       return k;
@@ -165,7 +172,8 @@ class Analysis {
     return std::nullopt;
   }
 
-  std::optional<std::size_t> attribute(const std::string& symbol, const std::string& name, std::string& why) const {
+  std::optional<std::size_t> attribute(const std::string& symbol, const std::string& name,
+                                       std::string& why) const {
     const auto& list = of(symbol);
     for (std::size_t a = 0; a < list.size(); ++a)
       if (list[a].name == name) return a;
@@ -229,7 +237,8 @@ class Analysis {
     for (const auto& as : r.assignments) {
       const auto dot = as.target.rfind('.');
       if (dot == std::string::npos || dot == 0 || dot + 1 == as.target.size()) {
-        add(as.where, quoted(as.target) + " is not an attribute; assign to symbol.attribute, as in A2.max_depth");
+        add(as.where,
+            quoted(as.target) + " is not an attribute; assign to symbol.attribute, as in A2.max_depth");
         continue;
       }
       std::string why;
@@ -283,7 +292,8 @@ class Analysis {
                  " symbol is assigned in this rule too; compute it from the left side or the symbols before";
         if (known_at(k, b) > 2 * target_pos - 1) {
           if (k == 0)
-            return "the left side's synthesized " + quoted(read.name) + " is computed only after all children";
+            return "the left side's synthesized " + quoted(read.name) +
+                   " is computed only after all children";
           return "inherited attribute " + as.target + " is read before it can be known: it needs " +
                  quoted(read.name) + " of the " + ordinal(k) + " symbol (" + symbol_at(k) +
                  "), which is evaluated after the " + ordinal(target_pos) +
@@ -304,13 +314,15 @@ class Analysis {
     for (const auto& c : r.conditions) {
       ResolvedStatement st;
       st.text = "cond(" + c.expression + ")";
-      if (!compile_expression(c.expression, c.where, st, [](std::size_t, std::size_t) { return std::string(); }))
+      if (!compile_expression(c.expression, c.where, st,
+                              [](std::size_t, std::size_t) { return std::string(); }))
         continue;
       if (st.expression.nodes[st.expression.root].type != ValueType::boolean) {
-        add(c.where, "a condition must be a bool (a comparison such as A.n > 0), not " +
-                         std::string(st.expression.nodes[st.expression.root].type == ValueType::integer ? "an "
-                                                                                                     : "a ") +
-                         to_string(st.expression.nodes[st.expression.root].type));
+        add(c.where,
+            "a condition must be a bool (a comparison such as A.n > 0), not " +
+                std::string(st.expression.nodes[st.expression.root].type == ValueType::integer ? "an "
+                                                                                               : "a ") +
+                to_string(st.expression.nodes[st.expression.root].type));
         continue;
       }
       std::size_t time = 0;
@@ -325,7 +337,8 @@ class Analysis {
       for (std::size_t a = 0; a < list.size(); ++a) {
         const bool inherited = list[a].direction == AttributeDirection::inherited;
         if ((k == 0) == inherited || list[a].initial || assigned.count({k, a})) continue;
-        add(r.where, "the rule " + rule_text(r) + " does not assign " + (k == 0 ? std::string("its ") : std::string()) +
+        add(r.where, "the rule " + rule_text(r) + " does not assign " +
+                         (k == 0 ? std::string("its ") : std::string()) +
                          (inherited ? "inherited " : "synthesized ") + "attribute " + symbol_at(k) + "." +
                          list[a].name + (k == 0 ? "" : " of its " + ordinal(k) + " symbol") +
                          "; assign it or give it an initial value in its declaration");
@@ -368,7 +381,8 @@ std::vector<Problem> AttributeProgram::check(const GrammarSpec& spec) {
   return Analysis(spec).problems;
 }
 
-std::shared_ptr<const AttributeProgram> AttributeProgram::compile(const GrammarSpec& spec, const Grammar& grammar) {
+std::shared_ptr<const AttributeProgram> AttributeProgram::compile(const GrammarSpec& spec,
+                                                                  const Grammar& grammar) {
   if (!spec.has_user_attributes()) return nullptr;
   Analysis analysis(spec);
   auto program = std::make_shared<AttributeProgram>();
@@ -383,7 +397,8 @@ std::shared_ptr<const AttributeProgram> AttributeProgram::compile(const GrammarS
     std::uint32_t offset = 0;
     for (SymbolId s : symbols) {
       compiled.offset.push_back(offset);
-      for (const auto& info : program->attributes_[s]) compiled.blank.push_back(info.initial.value_or(zero(info.type)));
+      for (const auto& info : program->attributes_[s])
+        compiled.blank.push_back(info.initial.value_or(zero(info.type)));
       offset += static_cast<std::uint32_t>(program->attributes_[s].size());
     }
     compiled.offset.push_back(offset);
@@ -411,9 +426,10 @@ std::vector<Value> AttributeProgram::root_values(SymbolId s) const {
   return out;
 }
 
-AttributeProgram::Verdict AttributeProgram::run(const CompiledRule& rule, std::size_t time, Frame& frame) const {
+AttributeProgram::Verdict AttributeProgram::run(const CompiledRule& rule, std::size_t time,
+                                                Frame& frame) const {
   for (const auto& st : rule.at[time]) {
-    auto v = evaluate(st.expression, [&](std::uint32_t k) { return frame.slots[st.slots[k]]; });
+    auto v = grammar::evaluate(st.expression, [&](std::uint32_t k) { return frame.slots[st.slots[k]]; });
     if (!v) return Verdict{false, st.text + ": " + v.error().message};
     if (st.assigns) {
       frame.slots[st.target] = st.target_type == ValueType::real ? Value::real(v->as_real()) : *v;
@@ -455,6 +471,48 @@ AttributeProgram::Verdict AttributeProgram::after_child(Frame& frame, std::span<
 AttributeProgram::Verdict AttributeProgram::exit(Frame& frame) const {
   const CompiledRule& c = rules_[frame.rule];
   return run(c, c.at.size() - 1, frame);
+}
+
+AttributeProgram::Verdict AttributeProgram::evaluate(const Grammar& grammar, Derivation& derivation) const {
+  if (derivation.empty() || !derivation.nodes[0].rule) return {};
+  struct Open {
+    std::uint32_t node;
+    Frame frame;
+  };
+  auto failed = [&](std::uint32_t node, Verdict v) {
+    v.reason = "in a rule of '" + grammar.symbol_name(derivation.nodes[node].symbol) + "': " + v.reason;
+    return v;
+  };
+  std::vector<Open> path(1);
+  path[0].node = 0;
+  const auto root = root_values(derivation.nodes[0].symbol);
+  if (auto v = enter(*derivation.nodes[0].rule, root, path[0].frame); !v.ok) return failed(0, v);
+  while (!path.empty()) {
+    Open& top = path.back();
+    auto& node = derivation.nodes[top.node];
+    if (top.frame.next == node.children.size()) {
+      if (auto v = exit(top.frame); !v.ok) return failed(top.node, v);
+      const auto own = node_values(top.frame);
+      node.attributes.assign(own.begin(), own.end());
+      const std::vector<Value> done(own.begin(), own.end());
+      path.pop_back();
+      if (!path.empty())
+        if (auto v = after_child(path.back().frame, done); !v.ok) return failed(path.back().node, v);
+      continue;
+    }
+    if (auto v = before_child(top.frame); !v.ok) return failed(top.node, v);
+    const std::uint32_t child = node.children[top.frame.next];
+    if (!derivation.nodes[child].rule) {
+      if (auto v = after_child(top.frame, {}); !v.ok) return failed(top.node, v);
+      continue;
+    }
+    Open next;
+    next.node = child;
+    if (auto v = enter(*derivation.nodes[child].rule, child_values(top.frame), next.frame); !v.ok)
+      return failed(child, v);
+    path.push_back(std::move(next));
+  }
+  return {};
 }
 
 std::span<const Value> AttributeProgram::node_values(const Frame& frame) const {

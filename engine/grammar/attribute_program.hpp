@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/grammar/derivation.hpp"
 #include "engine/grammar/expression.hpp"
 #include "engine/grammar/grammar.hpp"
 
@@ -42,7 +43,7 @@ class AttributeProgram {
  public:
   struct Frame {
     RuleId rule = 0;
-    std::uint32_t next = 0;   // right-hand symbols completed
+    std::uint32_t next = 0;    // right-hand symbols completed
     std::vector<Value> slots;  // position 0 (the left side), then 1..n
   };
   // ok, or why a rule cannot be produced here ("cond(A1.max_depth > 0) is false").
@@ -74,18 +75,24 @@ class AttributeProgram {
   // The left side's values (for parse trees).
   std::span<const Value> node_values(const Frame& frame) const;
 
+  // Evaluates a complete derivation (a parse) in the same left-to-right pass, setting the values of
+  // every nonterminal node it gets to; fails with the first statement that does not hold, naming its
+  // nonterminal.
+  Verdict evaluate(const Grammar& grammar, Derivation& derivation) const;
+
   struct Statement {
     Expression expression;
     std::vector<std::uint32_t> slots;  // per reference: the frame slot it reads
     bool assigns = false;
-    std::uint32_t target = 0;           // the slot written
+    std::uint32_t target = 0;  // the slot written
     ValueType target_type = ValueType::integer;
     std::string text;  // as written, for reasons
   };
   struct CompiledRule {
     std::vector<std::uint32_t> offset;  // slot of each position's first attribute; offset[n+1] = size
     std::vector<Value> blank;           // a frame's slots before anything runs (initial values)
-    std::vector<std::vector<Statement>> at;  // per time point: 0 enter, 2k-1 before(k), 2k after(k), 2n+1 exit
+    std::vector<std::vector<Statement>>
+        at;  // per time point: 0 enter, 2k-1 before(k), 2k after(k), 2n+1 exit
   };
 
  private:

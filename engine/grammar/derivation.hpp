@@ -16,7 +16,7 @@ struct DerivationNode {
   std::optional<RuleId> rule;           // the rule that expands a nonterminal; none for a terminal
   double p = 1.0;                       // that rule's probability (1 for a terminal)
   std::vector<std::uint32_t> children;  // indices into Derivation::nodes, left to right
-  std::vector<Value> attributes;        // user attribute values (Grammar::attributes()), as declared
+  std::vector<Value> attributes{};      // user attribute values (Grammar::attributes()), as declared
 };
 
 struct Derivation {

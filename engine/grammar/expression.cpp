@@ -21,26 +21,46 @@ bool is_word_char(char c) {
 
 const char* op_text(Op op) {
   switch (op) {
-    case Op::negate: return "-";
-    case Op::logical_not: return "not";
-    case Op::add: return "+";
-    case Op::subtract: return "-";
-    case Op::multiply: return "*";
-    case Op::divide: return "/";
-    case Op::remainder: return "%";
-    case Op::less: return "<";
-    case Op::less_equal: return "<=";
-    case Op::greater: return ">";
-    case Op::greater_equal: return ">=";
-    case Op::equal: return "==";
-    case Op::not_equal: return "!=";
-    case Op::logical_and: return "and";
-    case Op::logical_or: return "or";
-    case Op::min: return "min";
-    case Op::max: return "max";
-    case Op::abs: return "abs";
-    case Op::if_then_else: return "if";
-    default: return "?";
+    case Op::negate:
+      return "-";
+    case Op::logical_not:
+      return "not";
+    case Op::add:
+      return "+";
+    case Op::subtract:
+      return "-";
+    case Op::multiply:
+      return "*";
+    case Op::divide:
+      return "/";
+    case Op::remainder:
+      return "%";
+    case Op::less:
+      return "<";
+    case Op::less_equal:
+      return "<=";
+    case Op::greater:
+      return ">";
+    case Op::greater_equal:
+      return ">=";
+    case Op::equal:
+      return "==";
+    case Op::not_equal:
+      return "!=";
+    case Op::logical_and:
+      return "and";
+    case Op::logical_or:
+      return "or";
+    case Op::min:
+      return "min";
+    case Op::max:
+      return "max";
+    case Op::abs:
+      return "abs";
+    case Op::if_then_else:
+      return "if";
+    default:
+      return "?";
   }
 }
 
@@ -59,14 +79,16 @@ class Parser {
       for (std::size_t i = 0; i < text_.size(); ++i) {
         const auto c = static_cast<unsigned char>(text_[i]);
         if (c >= 0x80 || (c < 0x20 && c != '\t') || c == '#' || c == '|' || c == '"' || c == '\\')
-          fail(i, "unexpected character in an expression (expressions use ASCII letters, digits, "
-                  "'_', '.', '$', operators and parentheses)");
+          fail(i,
+               "unexpected character in an expression (expressions use ASCII letters, digits, "
+               "'_', '.', '$', operators and parentheses)");
       }
       skip_space();
       if (pos_ >= text_.size()) fail(pos_, "empty expression");
       expr_.root = parse_or();
       skip_space();
-      if (pos_ < text_.size()) fail(pos_, "unexpected '" + std::string(1, text_[pos_]) + "' after the expression");
+      if (pos_ < text_.size())
+        fail(pos_, "unexpected '" + std::string(1, text_[pos_]) + "' after the expression");
       out.expression = std::move(expr_);
     } catch (const Stop&) {
       out.problem = problem_;
@@ -97,8 +119,9 @@ class Parser {
   std::uint32_t add(ExpressionNode node) {
     if (expr_.nodes.size() >= kMaxExpressionNodes)
       fail(node.offset, "expression has more than " + std::to_string(kMaxExpressionNodes) + " parts");
-    node.start = node.args.size() == 2 && node.op != Op::min && node.op != Op::max ? expr_.nodes[node.args[0]].start
-                                                                                    : node.offset;
+    node.start = node.args.size() == 2 && node.op != Op::min && node.op != Op::max
+                     ? expr_.nodes[node.args[0]].start
+                     : node.offset;
     expr_.nodes.push_back(std::move(node));
     return static_cast<std::uint32_t>(expr_.nodes.size() - 1);
   }
@@ -114,7 +137,8 @@ class Parser {
     Parser& p;
     Nest(Parser& parser, std::size_t at) : p(parser) {
       if (++p.depth_ > kMaxExpressionNesting)
-        p.fail(at, "expression is nested more than " + std::to_string(kMaxExpressionNesting) + " levels deep");
+        p.fail(at,
+               "expression is nested more than " + std::to_string(kMaxExpressionNesting) + " levels deep");
     }
     ~Nest() { --p.depth_; }
   };
@@ -153,8 +177,8 @@ class Parser {
   std::uint32_t parse_comparison() {
     std::uint32_t left = parse_sum();
     static constexpr std::pair<std::string_view, Op> kOps[] = {
-        {"<=", Op::less_equal}, {">=", Op::greater_equal}, {"==", Op::equal}, {"!=", Op::not_equal},
-        {"<", Op::less},        {">", Op::greater}};
+        {"<=", Op::less_equal}, {">=", Op::greater_equal}, {"==", Op::equal},
+        {"!=", Op::not_equal},  {"<", Op::less},           {">", Op::greater}};
     for (const auto& [text, op] : kOps) {
       if (!at(text)) continue;
       const std::size_t at_op = pos_;
@@ -162,13 +186,12 @@ class Parser {
       left = binary(op, at_op, left, parse_sum());
       for (const auto& [again, unused] : kOps) {
         (void)unused;
-        if (at(again))
-          fail(pos_, "comparisons do not chain; write 'a < b and b < c' instead of 'a < b < c'");
+        if (at(again)) fail(pos_, "comparisons do not chain; write 'a < b and b < c' instead of 'a < b < c'");
       }
       return left;
     }
-    if (at("=") ) fail(pos_, "'=' assigns; compare with '=='");
-    if (at("!") ) fail(pos_, "write 'not' for negation and '!=' for 'differs'");
+    if (at("=")) fail(pos_, "'=' assigns; compare with '=='");
+    if (at("!")) fail(pos_, "write 'not' for negation and '!=' for 'differs'");
     if (at("&&") || at("&")) fail(pos_, "write 'and' for both");
     return left;
   }
@@ -224,7 +247,8 @@ class Parser {
     if (pos_ < text_.size() && text_[pos_] == '.') {
       real = true;
       ++pos_;
-      if (pos_ >= text_.size() || !is_digit(text_[pos_])) fail(pos_, "expected digits after the decimal point");
+      if (pos_ >= text_.size() || !is_digit(text_[pos_]))
+        fail(pos_, "expected digits after the decimal point");
       while (pos_ < text_.size() && is_digit(text_[pos_])) ++pos_;
     }
     if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
@@ -283,7 +307,8 @@ class Parser {
     }
     if (word == "min" || word == "max" || word == "abs" || word == "if") {
       Nest nest(*this, start);
-      if (!at("(")) fail(pos_, "'" + std::string(word) + "' is a function: write " + std::string(word) + "(…)");
+      if (!at("("))
+        fail(pos_, "'" + std::string(word) + "' is a function: write " + std::string(word) + "(…)");
       ++pos_;
       ExpressionNode n;
       n.op = word == "min" ? Op::min : word == "max" ? Op::max : word == "abs" ? Op::abs : Op::if_then_else;
@@ -302,7 +327,8 @@ class Parser {
       }
       const std::size_t count = n.args.size();
       if (n.op == Op::abs && count != 1) fail(start, "abs takes one argument");
-      if (n.op == Op::if_then_else && count != 3) fail(start, "if takes three arguments: if(condition, then, else)");
+      if (n.op == Op::if_then_else && count != 3)
+        fail(start, "if takes three arguments: if(condition, then, else)");
       if ((n.op == Op::min || n.op == Op::max) && count < 2)
         fail(start, std::string(word) + " takes two or more arguments");
       return add(std::move(n));
@@ -316,8 +342,7 @@ class Parser {
     if (dot == 0 || dot + 1 == word.size())
       fail(start, "'" + std::string(word) + "' is not an attribute reference; write symbol.attribute");
     const std::string_view attribute = word.substr(dot + 1);
-    if (is_digit(attribute.front()))
-      fail(start + dot + 1, "attribute names start with a letter or '_'");
+    if (is_digit(attribute.front())) fail(start + dot + 1, "attribute names start with a letter or '_'");
     ExpressionNode n;
     n.op = Op::reference;
     n.offset = start;
@@ -363,7 +388,7 @@ class Checker {
     auto need_bool = [&](std::size_t k) {
       if (a[k] != ValueType::boolean)
         problem(e_.nodes[n.args[k]].start, std::string("'") + op_text(n.op) + "' needs a bool here, not " +
-                                                (a[k] == ValueType::integer ? "an int" : "a real"));
+                                               (a[k] == ValueType::integer ? "an int" : "a real"));
     };
     auto widest = [&]() {
       for (auto t : a)
@@ -401,8 +426,7 @@ class Checker {
         break;
       case Op::remainder:
         for (std::size_t k = 0; k < 2; ++k)
-          if (a[k] != ValueType::integer)
-            problem(e_.nodes[n.args[k]].start, "'%' needs ints on both sides");
+          if (a[k] != ValueType::integer) problem(e_.nodes[n.args[k]].start, "'%' needs ints on both sides");
         n.type = ValueType::integer;
         break;
       case Op::less:
@@ -428,7 +452,8 @@ class Checker {
       case Op::if_then_else:
         need_bool(0);
         if (numeric(a[1]) && numeric(a[2]))
-          n.type = (a[1] == ValueType::real || a[2] == ValueType::real) ? ValueType::real : ValueType::integer;
+          n.type =
+              (a[1] == ValueType::real || a[2] == ValueType::real) ? ValueType::real : ValueType::integer;
         else if (a[1] == ValueType::boolean && a[2] == ValueType::boolean)
           n.type = ValueType::boolean;
         else {
@@ -489,7 +514,8 @@ class Evaluator {
 
  private:
   Expected<Value> real_result(const ExpressionNode& n, double r) {
-    if (!std::isfinite(r)) return runtime(n, std::string("'") + op_text(n.op) + "' gives a result that is not finite");
+    if (!std::isfinite(r))
+      return runtime(n, std::string("'") + op_text(n.op) + "' gives a result that is not finite");
     return Value::real(r);
   }
 
@@ -542,9 +568,9 @@ class Evaluator {
       case Op::max: {
         Value best = a[0];
         for (std::size_t k = 1; k < a.size(); ++k) {
-          const bool better = ints ? (n.op == Op::min ? a[k].i < best.i : a[k].i > best.i)
-                                   : (n.op == Op::min ? a[k].as_real() < best.as_real()
-                                                      : a[k].as_real() > best.as_real());
+          const bool better =
+              ints ? (n.op == Op::min ? a[k].i < best.i : a[k].i > best.i)
+                   : (n.op == Op::min ? a[k].as_real() < best.as_real() : a[k].as_real() > best.as_real());
           if (better) best = a[k];
         }
         return ints ? best : Value::real(best.as_real());
@@ -557,10 +583,14 @@ class Evaluator {
         const bool exact = a[0].type == ValueType::integer && a[1].type == ValueType::integer;
         auto cmp = [&](auto x, auto y) {
           switch (n.op) {
-            case Op::less: return x < y;
-            case Op::less_equal: return x <= y;
-            case Op::greater: return x > y;
-            default: return x >= y;
+            case Op::less:
+              return x < y;
+            case Op::less_equal:
+              return x <= y;
+            case Op::greater:
+              return x > y;
+            default:
+              return x >= y;
           }
         };
         return Value::boolean(exact ? cmp(a[0].i, a[1].i) : cmp(a[0].as_real(), a[1].as_real()));
@@ -616,9 +646,12 @@ std::optional<ExpressionProblem> check_constants(const Expression& e) {
 
 const char* to_string(ValueType type) {
   switch (type) {
-    case ValueType::integer: return "int";
-    case ValueType::real: return "real";
-    case ValueType::boolean: return "bool";
+    case ValueType::integer:
+      return "int";
+    case ValueType::real:
+      return "real";
+    case ValueType::boolean:
+      return "bool";
   }
   return "int";
 }
@@ -633,9 +666,12 @@ std::optional<ValueType> value_type_named(std::string_view name) {
 bool Value::operator==(const Value& o) const {
   if (type != o.type) return false;
   switch (type) {
-    case ValueType::integer: return i == o.i;
-    case ValueType::real: return r == o.r || (std::isnan(r) && std::isnan(o.r));
-    case ValueType::boolean: return b == o.b;
+    case ValueType::integer:
+      return i == o.i;
+    case ValueType::real:
+      return r == o.r || (std::isnan(r) && std::isnan(o.r));
+    case ValueType::boolean:
+      return b == o.b;
   }
   return false;
 }

@@ -57,16 +57,34 @@ struct Reference {
 
 struct ExpressionNode {
   enum class Op : std::uint8_t {
-    literal, reference, negate, logical_not, add, subtract, multiply, divide, remainder,
-    less, less_equal, greater, greater_equal, equal, not_equal, logical_and, logical_or,
-    min, max, abs, if_then_else,
+    literal,
+    reference,
+    negate,
+    logical_not,
+    add,
+    subtract,
+    multiply,
+    divide,
+    remainder,
+    less,
+    less_equal,
+    greater,
+    greater_equal,
+    equal,
+    not_equal,
+    logical_and,
+    logical_or,
+    min,
+    max,
+    abs,
+    if_then_else,
   };
   Op op = Op::literal;
-  Value literal;                   // literal
-  std::uint32_t reference = 0;     // reference: index into Expression::references
-  std::vector<std::uint32_t> args; // operands, left to right
-  std::size_t offset = 0;          // where the operator (or the operand) is in the text
-  std::size_t start = 0;           // where the whole subexpression starts
+  Value literal;                        // literal
+  std::uint32_t reference = 0;          // reference: index into Expression::references
+  std::vector<std::uint32_t> args;      // operands, left to right
+  std::size_t offset = 0;               // where the operator (or the operand) is in the text
+  std::size_t start = 0;                // where the whole subexpression starts
   ValueType type = ValueType::integer;  // set by type_check
 };
 

@@ -69,8 +69,8 @@ struct RuleSpec {
   double p = 1.0;
   Location where;       // of the rule as a whole
   Location where_p;     // of its probability
-  std::vector<AttributeAssignment> assignments;  // user attributes, in the order written
-  std::vector<AttributeCondition> conditions;
+  std::vector<AttributeAssignment> assignments{};  // user attributes, in the order written
+  std::vector<AttributeCondition> conditions{};
   bool operator==(const RuleSpec& o) const {
     return lhs == o.lhs && rhs == o.rhs && p == o.p && assignments == o.assignments && conditions == o.conditions;
   }
@@ -83,7 +83,7 @@ struct GrammarSpec {
   std::map<std::string, TerminalAttributes> terminals; // only those with explicit attributes
   std::map<std::string, Location> terminal_where;
   Location where_start;
-  std::vector<AttributeDeclaration> attributes;  // user attributes, in the order declared
+  std::vector<AttributeDeclaration> attributes{};  // user attributes, in the order declared
   bool operator==(const GrammarSpec& o) const {
     return name == o.name && start == o.start && rules == o.rules && terminals == o.terminals &&
            attributes == o.attributes;

@@ -53,8 +53,8 @@ RIGHT -> close place_right open (1.00)
 // Three stones and three fields: enough for three moves, so only the attribute bounds the loop.
 Request three_moves_request(const primitives::Library& library) {
   Request r;
-  r.transition =
-      make_point(library, {{"x", Scene::home_x}, {"y", Scene::home_y}, {"z", Scene::home_z}, {"gripper", 1.0}});
+  r.transition = make_point(
+      library, {{"x", Scene::home_x}, {"y", Scene::home_y}, {"z", Scene::home_z}, {"gripper", 1.0}});
   TargetList stones{"stone", {}}, fields{"field", {}};
   for (auto [x, y] : {std::pair{0.72, 0.30}, std::pair{0.42, 0.27}, std::pair{0.70, 0.28}})
     stones.points.push_back({make_point(library, {{"x", x}, {"y", y}, {"z", Scene::table_z}}), ""});
@@ -108,8 +108,11 @@ TEST(AttributeSequence, MaxRepetitionsBoundsThePickAndPlaceLoop) {
     double p = std::pow(0.5, static_cast<double>(m));
     for (auto t : seq.terminals) {
       const std::string& name = grammar->symbol_name(t);
-      p *= name == "pick_near" ? 0.40 : name == "pick_far" ? 0.60 : name == "place_left" ? 0.47
-           : name == "place_right" ? 0.53 : 1.0;
+      p *= name == "pick_near"     ? 0.40
+           : name == "pick_far"    ? 0.60
+           : name == "place_left"  ? 0.47
+           : name == "place_right" ? 0.53
+                                   : 1.0;
     }
     EXPECT_DOUBLE_EQ(seq.probability, p);
   }
@@ -157,7 +160,8 @@ TEST(AttributeSequence, ResponseJsonShowsTheValuesUnderEachNodesAttributes) {
                {"transition", {{"x", 0.30}, {"y", 0.0}, {"z", 0.30}, {"gripper", 1.0}}},
                {"targets",
                 {{"stone",
-                  {{{"point", {{"x", 0.72}, {"y", 0.30}, {"z", 0.02}}}}, {{"point", {{"x", 0.42}, {"y", 0.27}, {"z", 0.02}}}}}},
+                  {{{"point", {{"x", 0.72}, {"y", 0.30}, {"z", 0.02}}}},
+                   {{"point", {{"x", 0.42}, {"y", 0.27}, {"z", 0.02}}}}}},
                  {"field",
                   {{{"point", {{"x", 0.50}, {"y", -0.30}, {"z", 0.02}}}},
                    {{"point", {{"x", 0.50}, {"y", -0.18}, {"z", 0.02}}}}}}}},

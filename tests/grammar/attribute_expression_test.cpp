@@ -14,7 +14,7 @@ namespace {
 
 // References resolve to fixed values: ints named i*, reals r*, bools b* (any occurrence).
 struct Env {
-  std::map<std::string, Value> values{{"A.i", Value::integer(7)},   {"A.j", Value::integer(-3)},
+  std::map<std::string, Value> values{{"A.i", Value::integer(7)},    {"A.j", Value::integer(-3)},
                                       {"A.zero", Value::integer(0)}, {"A.r", Value::real(0.5)},
                                       {"A.b", Value::boolean(true)}, {"A2.big", Value::integer(INT64_MAX)}};
   std::optional<ValueType> type(const Reference& r, std::string& why) const {
@@ -145,7 +145,8 @@ TEST(AttributeExpression, SyntaxErrorsAreLocated) {
     auto parsed = parse_expression(c.text);
     ASSERT_FALSE(parsed.expression) << c.text;
     EXPECT_EQ(parsed.problem.offset, c.offset) << c.text << ": " << parsed.problem.message;
-    EXPECT_NE(parsed.problem.message.find(c.says), std::string::npos) << c.text << ": " << parsed.problem.message;
+    EXPECT_NE(parsed.problem.message.find(c.says), std::string::npos)
+        << c.text << ": " << parsed.problem.message;
   }
 }
 
@@ -178,9 +179,9 @@ TEST(AttributeExpression, SizeAndNestingAreBounded) {
 }
 
 TEST(AttributeExpression, ValuesFormatAndParseBack) {
-  for (const Value& v : {Value::integer(0), Value::integer(-12), Value::integer(INT64_MIN), Value::real(2.0),
-                         Value::real(0.1), Value::real(-1e-300), Value::real(1e300), Value::boolean(true),
-                         Value::boolean(false)}) {
+  for (const Value& v :
+       {Value::integer(0), Value::integer(-12), Value::integer(INT64_MIN), Value::real(2.0), Value::real(0.1),
+        Value::real(-1e-300), Value::real(1e300), Value::boolean(true), Value::boolean(false)}) {
     const std::string text = format_value(v);
     auto back = parse_value(text, v.type);
     ASSERT_TRUE(back) << text;

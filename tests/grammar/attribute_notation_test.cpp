@@ -205,7 +205,8 @@ TEST(AttributeNotation, MalformedDeclarationsAndStatementsAreLocated) {
   for (const auto& c : cases) {
     auto spec = parse_notation(c.text);
     ASSERT_FALSE(spec) << c.text;
-    EXPECT_EQ(spec.error().problems.front().where, c.where) << c.text << spec.error().problems.front().message;
+    EXPECT_EQ(spec.error().problems.front().where, c.where)
+        << c.text << spec.error().problems.front().message;
     EXPECT_NE(spec.error().problems.front().message.find(c.says), std::string::npos)
         << c.text << ": " << spec.error().problems.front().message;
   }
@@ -227,7 +228,8 @@ TEST(AttributeNotation, EveryKindOfAttributeErrorIsLocated) {
     std::string says;
   } cases[] = {
       // unknown attribute
-      {"A -> a (1.00)\n  A.depth = A.dpth + 1\n", "5:13", "'A' has no attribute 'dpth' (declared: max_depth, depth)"},
+      {"A -> a (1.00)\n  A.depth = A.dpth + 1\n", "5:13",
+       "'A' has no attribute 'dpth' (declared: max_depth, depth)"},
       // unknown occurrence
       {"A -> a (1.00)\n  A.depth = A3.depth\n", "5:13", "'A3' names occurrence 3 of 'A', but A -> a has 1"},
       {"A -> a (1.00)\n  A.depth = B.depth\n", "5:13", "'B' is not a symbol of the rule A -> a"},
@@ -236,18 +238,23 @@ TEST(AttributeNotation, EveryKindOfAttributeErrorIsLocated) {
       // a terminal has no attributes
       {"A -> a (1.00)\n  A.depth = a.n\n", "5:13", "'a' has no attributes (terminals have none)"},
       // type mismatch
-      {"A -> a (1.00)\n  A.depth = A.max_depth > 1\n", "5:13", "type mismatch: A.depth is int but the expression gives a bool"},
+      {"A -> a (1.00)\n  A.depth = A.max_depth > 1\n", "5:13",
+       "type mismatch: A.depth is int but the expression gives a bool"},
       {"A -> a (1.00)\n  A.depth = 1\n  cond(A.max_depth + 1)\n", "6:8", "a condition must be a bool"},
       {"A -> a (1.00)\n  A.depth = 1 + (A.max_depth > 0)\n", "5:18", "needs a number here"},
       // an inherited attribute read before it can be known
       {"A -> A a A (1.00)\n  A1.depth = 1\n  A2.max_depth = A3.depth\n  A3.max_depth = 1\n", "6:18",
-       "inherited attribute A2.max_depth is read before it can be known: it needs 'depth' of the 3rd symbol (A)"},
-      {"A -> a A (1.00)\n  A2.max_depth = A2.max_depth - 1\n  A1.depth = 1\n", "5:18", "of the same 2nd symbol"},
+       "inherited attribute A2.max_depth is read before it can be known: it needs 'depth' of the 3rd symbol "
+       "(A)"},
+      {"A -> a A (1.00)\n  A2.max_depth = A2.max_depth - 1\n  A1.depth = 1\n", "5:18",
+       "of the same 2nd symbol"},
       {"A -> a (1.00)\n  A.depth = A.depth + 1\n", "5:13", "own synthesized attribute 'depth'"},
       // assigning what the rule does not own
       {"A -> a (1.00)\n  A.depth = 1\n  A.max_depth = 2\n", "6:3", "A.max_depth is inherited"},
-      {"A -> a A (1.00)\n  A1.depth = 1\n  A2.depth = 2\n  A2.max_depth = 0\n", "6:3", "A2.depth is synthesized"},
-      {"A -> a (1.00)\n  A.depth = 1\n  A.depth = 2\n", "6:3", "A.depth is assigned twice in this rule (first at 5:3)"},
+      {"A -> a A (1.00)\n  A1.depth = 1\n  A2.depth = 2\n  A2.max_depth = 0\n", "6:3",
+       "A2.depth is synthesized"},
+      {"A -> a (1.00)\n  A.depth = 1\n  A.depth = 2\n", "6:3",
+       "A.depth is assigned twice in this rule (first at 5:3)"},
       // missing values
       {"A -> a (1.00)\n", "4:6", "does not assign its synthesized attribute A.depth"},
       // expressions refused at load
@@ -261,7 +268,8 @@ TEST(AttributeNotation, EveryKindOfAttributeErrorIsLocated) {
     auto problems = validate(*spec);
     ASSERT_FALSE(problems.empty()) << c.rules;
     EXPECT_EQ(problems.front().where, c.where) << c.rules << problems.front().message;
-    EXPECT_NE(problems.front().message.find(c.says), std::string::npos) << c.rules << ": " << problems.front().message;
+    EXPECT_NE(problems.front().message.find(c.says), std::string::npos)
+        << c.rules << ": " << problems.front().message;
     auto g = Grammar::build(*spec);
     EXPECT_FALSE(g) << c.rules;  // every attribute problem is blocking
   }
@@ -274,9 +282,10 @@ TEST(AttributeNotation, DeclarationErrors) {
     std::string says;
   } cases[] = {
       {"@attribute a inherited int x = 0\nSTART -> a (1.0)\n", "1:1", "not a nonterminal"},
-      {"@attribute START inherited int x\nSTART -> a (1.0)\n", "1:1", "of start symbol 'START' needs an initial value"},
-      {"@attribute START synthesized int x = 0\n@attribute START inherited int x = 1\nSTART -> a (1.0)\n", "2:1",
-       "declared twice (first at 1:1)"},
+      {"@attribute START inherited int x\nSTART -> a (1.0)\n", "1:1",
+       "of start symbol 'START' needs an initial value"},
+      {"@attribute START synthesized int x = 0\n@attribute START inherited int x = 1\nSTART -> a (1.0)\n",
+       "2:1", "declared twice (first at 1:1)"},
       {"@attribute B inherited int k\nSTART -> B (1.0)\nB -> b (1.0)\n", "2:10",
        "does not assign inherited attribute B.k of its 1st symbol"},
   };
@@ -286,7 +295,8 @@ TEST(AttributeNotation, DeclarationErrors) {
     auto problems = validate(*spec);
     ASSERT_FALSE(problems.empty()) << c.text;
     EXPECT_EQ(problems.front().where, c.where) << c.text << problems.front().message;
-    EXPECT_NE(problems.front().message.find(c.says), std::string::npos) << c.text << ": " << problems.front().message;
+    EXPECT_NE(problems.front().message.find(c.says), std::string::npos)
+        << c.text << ": " << problems.front().message;
   }
 }
 

@@ -115,7 +115,8 @@ TEST(AttributeSampler, Equation3DepthEqualsTheRecursionCount) {
     }
     EXPECT_EQ(levels, static_cast<std::int64_t>(k));
     for (std::size_t i = 0; i < spine.size(); ++i)  // depth at each A: the levels below it, itself included
-      EXPECT_EQ(value_at(g, s.tree.nodes[spine[i]], "depth"), Value::integer(levels - static_cast<std::int64_t>(i)));
+      EXPECT_EQ(value_at(g, s.tree.nodes[spine[i]], "depth"),
+                Value::integer(levels - static_cast<std::int64_t>(i)));
     ++depths[value_at(g, s.tree.nodes[spine[0]], "depth").i];
   }
   // cond(A1.max_depth > 0) with max_depth = 3 allows three recursions: depth 1 to 4, each seen.
@@ -147,7 +148,8 @@ TEST(AttributeSampler, ConditionsThatAlwaysHoldSampleThePlainGrammarsSentences) 
   const Grammar plain = build("START -> A (1.00)\nA -> a b (0.70) | a A b (0.30)\n");
   const Grammar attributed = build(
       "@attribute A inherited int k = 0\n@attribute A synthesized int n\nSTART -> A (1.00)\n"
-      "A -> a b (0.70)\n  A.n = 1\n  cond(A.k >= 0)\nA -> a A b (0.30)\n  A2.k = A1.k + 1\n  A1.n = A2.n + 1\n"
+      "A -> a b (0.70)\n  A.n = 1\n  cond(A.k >= 0)\nA -> a A b (0.30)\n  A2.k = A1.k + 1\n  A1.n = A2.n + "
+      "1\n"
       "  cond(A1.n == A2.n + 1)\n");
   auto p = sample(plain, 500, 5);
   auto q = sample(attributed, 500, 5);
@@ -169,14 +171,14 @@ TEST(AttributeSampler, SynthesizedConditionsBacktrack) {
   for (const auto& s : *samples) {
     EXPECT_EQ(sentence(g, s), "aaa");
     EXPECT_DOUBLE_EQ(s.probability, 0.125);  // the rules of the derivation kept, not of those abandoned
-    EXPECT_EQ(s.tree.nodes.size(), 7u);       // START, A, a, A, a, A, a: nothing left of the attempts
+    EXPECT_EQ(s.tree.nodes.size(), 7u);      // START, A, a, A, a, A, a: nothing left of the attempts
   }
 }
 
 TEST(AttributeSampler, RunTimeErrorsMakeTheRuleUnproducible) {
   // 10 / S.zero divides by zero: the first rule can never be used, the second always is.
-  const Grammar g = build(
-      "@attribute S inherited int zero = 0\nS -> x (0.90)\n  cond(10 / S.zero > 1)\nS -> y (0.10)\n");
+  const Grammar g =
+      build("@attribute S inherited int zero = 0\nS -> x (0.90)\n  cond(10 / S.zero > 1)\nS -> y (0.10)\n");
   auto samples = sample(g, 100, 1);
   ASSERT_TRUE(samples) << samples.error().message;
   for (const auto& s : *samples) EXPECT_EQ(sentence(g, s), "y");
@@ -185,7 +187,8 @@ TEST(AttributeSampler, RunTimeErrorsMakeTheRuleUnproducible) {
   auto failed = sample(none, 1, 1);
   ASSERT_FALSE(failed);
   EXPECT_EQ(failed.error().code, ErrorCode::unsolvable);
-  EXPECT_NE(failed.error().message.find("cond(10 / S.zero > 1): division by zero (at character 4)"), std::string::npos)
+  EXPECT_NE(failed.error().message.find("cond(10 / S.zero > 1): division by zero (at character 4)"),
+            std::string::npos)
       << failed.error().message;
 }
 
@@ -213,8 +216,9 @@ TEST(AttributeSampler, ConditionsThatWouldRecurseForeverStopAtTheBounds) {
   EXPECT_NE(s.error().message.find("max_depth = 64"), std::string::npos) << s.error().message;
 
   // Twelve independent binary choices and an assert no combination meets: 4096 leaves, cut short.
-  std::string text = "@attribute B synthesized int v\nSTART -> B B B B B B B B B B B B (1.00)\n  cond($12.v < 0)\n"
-                     "B -> x (0.50)\n  B.v = 0\nB -> y (0.50)\n  B.v = 1\n";
+  std::string text =
+      "@attribute B synthesized int v\nSTART -> B B B B B B B B B B B B (1.00)\n  cond($12.v < 0)\n"
+      "B -> x (0.50)\n  B.v = 0\nB -> y (0.50)\n  B.v = 1\n";
   const Grammar wide = build(text);
   SampleOptions options;
   options.max_attempts = 1000;
