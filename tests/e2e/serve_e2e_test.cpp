@@ -578,6 +578,62 @@ TEST(ServeAuthTest, AuthReadsAndTokenFile) {
   std::filesystem::remove_all(dir);
 }
 
+// A request that keeps one pool thread busy until its deadline: an ambiguous recursive grammar over
+// one wide primitive that chains with itself anywhere, and a via-point 50 σ away that every
+// derivation misses, so the search only ends at the deadline.
+json slow_request(int deadline_ms) {
+  json r;
+  r["grammar"] = {{"name", "busy"}, {"start", {"S"}},
+                  {"rules", {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}};
+  r["library"] = {{"name", "wide"}, {"dims", {"x"}},
+                  {"primitives", {{"step", {{"type", "promp"}, {"basis", {{"n", 2}, {"overlap", 0.7}}},
+                                            {"mean", {0.0, 0.0}}, {"cov", {{1.0, 0.0}, {0.0, 1.0}}},
+                                            {"noise", 1e-6}}}}}};
+  r["transition"] = {{"x", 0.0}};
+  r["viapoints"] = {{{"point", {{"x", 50.0}}}, {"label", "unreachable"}}};
+  r["options"] = {{"deadline_ms", deadline_ms}, {"max_evaluations", 1000000000}, {"max_depth", 40}};
+  return r;
+}
+
+TEST(ServePoolTest, AFullQueueAnswers503WithRetryAfterAndTheQueuedWorkStillFinishes) {
+  const auto dir = make_temp_dir("mpseq-e2e-pool");
+  ServerProcess server(dir, {"--threads", "1", "--queue", "1"});
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  const auto body = slow_request(1500).dump();
+  struct Answer {
+    int status = 0;
+    std::string body;
+  };
+  auto post = [&](Answer* out) {
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_read_timeout(30, 0);
+    if (auto r = c.Post("/v1/sequences", body, "application/json")) *out = {r->status, r->body};
+  };
+  Answer running, queued;
+  std::thread first(post, &running);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the first holds the only thread
+  std::thread second(post, &queued);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the second holds the only queue slot
+  httplib::Client c("127.0.0.1", server.port());
+  auto rejected = c.Post("/v1/sequences", body, "application/json");
+  ASSERT_TRUE(rejected);
+  EXPECT_EQ(rejected->status, 503) << rejected->body;
+  EXPECT_EQ(rejected->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_FALSE(rejected->get_header_value("Retry-After").empty());
+  first.join();
+  second.join();
+  for (const auto* r : {&running, &queued}) {
+    EXPECT_EQ(r->status, 201) << r->body;
+    EXPECT_EQ(json::parse(r->body, nullptr, false)["status"], "budget_exhausted") << r->body;
+  }
+  // Once the pool is free again, the same request is accepted.
+  auto again = c.Post("/v1/sequences", slow_request(100).dump(), "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 201) << again->body;
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServeDrainTest, SigtermFinishesInFlightWorkThenStops) {
   const auto dir = make_temp_dir("mpseq-e2e-drain");
   std::string job_url;
