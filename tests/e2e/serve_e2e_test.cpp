@@ -634,6 +634,36 @@ TEST(ServePoolTest, AFullQueueAnswers503WithRetryAfterAndTheQueuedWorkStillFinis
   std::filesystem::remove_all(dir);
 }
 
+TEST(ServePoolTest, AnEvaluationIsCancelledWhenItsClientGoesAway) {
+  const auto dir = make_temp_dir("mpseq-e2e-cancel");
+  ServerProcess server(dir, {"--threads", "1"});
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  const auto body = slow_request(20000).dump();
+  const auto start = std::chrono::steady_clock::now();
+  // The client sends the request and hangs up after 300 ms, long before the 20 s deadline.
+  raw_exchange(server.port(),
+               "POST /v1/sequences HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+                   std::to_string(body.size()) + "\r\n\r\n" + body,
+               std::chrono::milliseconds(300));
+  httplib::Client c("127.0.0.1", server.port());
+  const std::string cancelled = "mpseq_evaluations_total{kind=\"sequence\",outcome=\"cancelled\"} 1";
+  bool seen = false;
+  while (!seen && std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
+    auto m = c.Get("/metrics");
+    ASSERT_TRUE(m);
+    seen = m->body.find(cancelled) != std::string::npos;
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(seen) << "the evaluation ran on after its client left";
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+  // The only pool thread is free again: a short request is answered at once.
+  auto again = c.Post("/v1/sequences", slow_request(100).dump(), "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 201) << again->body;
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServeDrainTest, SigtermFinishesInFlightWorkThenStops) {
   const auto dir = make_temp_dir("mpseq-e2e-drain");
   std::string job_url;
