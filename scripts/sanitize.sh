@@ -13,7 +13,7 @@ cd "$ROOT"
 which="${1:-all}"
 jobs="${SANITIZE_JOBS:-$(nproc)}"
 NICE="nice -n ${SANITIZE_NICE:-10}"
-export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_BASEDIR="$ROOT" CCACHE_NOHASHDIR=true
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_BASEDIR="$ROOT" CCACHE_NOHASHDIR=true CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-12G}"
 # The Debian packages come from scripts/setup.sh (run it first on a new machine).
 
 # Sanitizer runtime options for the tests and for the servers the e2e tests start.

@@ -21,6 +21,8 @@ fi
 BUILD_DIR="${1:-build}"
 shift || true
 export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+# Four configurations (release, asan, tsan, fuzz) share the cache: room for all of them.
+export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-12G}"
 # CI builds a fresh clone in another folder: hash paths relative to the checkout so the cache hits.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
