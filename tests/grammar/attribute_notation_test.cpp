@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "api/grammar_json.hpp"
+#include "api/schema_validation.hpp"
 #include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/notation.hpp"
 #include "engine/grammar/validation.hpp"
@@ -298,6 +299,32 @@ TEST(AttributeNotation, DeclarationErrors) {
     EXPECT_NE(problems.front().message.find(c.says), std::string::npos)
         << c.text << ": " << problems.front().message;
   }
+}
+
+}  // namespace
+}  // namespace mpseq::grammar
+
+namespace mpseq::grammar {
+namespace {
+
+// The JSON form of attributed grammars passes the upload schema (schemas/grammar.json), and the
+// schema refuses what the reader refuses structurally.
+TEST(AttributeNotation, JsonFormPassesTheGrammarSchema) {
+  ASSERT_TRUE(api::check_embedded_schemas());
+  for (const char* path : {"anbncn/anbncn.txt", "anbncn/paper_eq3.txt"}) {
+    auto spec = parse_notation(read_example(path));
+    ASSERT_TRUE(spec);
+    auto ok = api::validate_against_schema("grammar.json", api::grammar_to_json(*spec));
+    EXPECT_TRUE(ok) << path << ": " << (ok ? "" : ok.error().message);
+  }
+  auto spec = parse_notation(kEq3);
+  ASSERT_TRUE(spec);
+  json j = api::grammar_to_json(*spec);
+  j["attributes"][0]["direction"] = "sideways";
+  EXPECT_FALSE(api::validate_against_schema("grammar.json", j));
+  j = api::grammar_to_json(*spec);
+  j["rules"][2]["assign"][0]["expr"] = "1";
+  EXPECT_FALSE(api::validate_against_schema("grammar.json", j));
 }
 
 }  // namespace
