@@ -2,6 +2,8 @@
 // arithmetic, and the bounds that keep every expression small and finite.
 #include "engine/grammar/expression.hpp"
 
+#include "engine/core/random.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -192,6 +194,37 @@ TEST(AttributeExpression, ValuesFormatAndParseBack) {
   EXPECT_FALSE(parse_value("inf", ValueType::real));
   EXPECT_FALSE(parse_value("1.5", ValueType::integer));
   EXPECT_FALSE(parse_value("yes", ValueType::boolean));
+}
+
+// Random text from the expression alphabet: every input either parses or fails at an offset inside
+// it, and whatever type-checks evaluates to a value or a run-time error, never a crash.
+TEST(AttributeExpression, ArbitraryInputNeverCrashes) {
+  const std::string alphabet = "0123456789 .+-*/%()<>=!,A.ijrbzero$_ andornotminmaxabsiftruefalse";
+  const Env env;
+  Random random(17);
+  std::size_t parsed = 0, evaluated = 0;
+  for (int k = 0; k < 20000; ++k) {
+    std::string text;
+    const auto length = 1 + random.below(24);
+    for (std::uint64_t i = 0; i < length; ++i) text += alphabet[random.below(alphabet.size())];
+    if (random.below(2)) text = "A.i " + text;
+    auto p = parse_expression(text);
+    if (!p.expression) {
+      EXPECT_LE(p.problem.offset, text.size()) << text;
+      EXPECT_FALSE(p.problem.message.empty()) << text;
+      continue;
+    }
+    ++parsed;
+    Expression e = *p.expression;
+    if (type_check(e, [&](const Reference& r, std::string& why) { return env.type(r, why); })) continue;
+    ++evaluated;
+    auto v = evaluate(e, [&](std::uint32_t i) {
+      return env.values.at(e.references[i].occurrence + "." + e.references[i].attribute);
+    });
+    if (v) EXPECT_EQ(v->type, e.nodes[e.root].type) << text;
+  }
+  EXPECT_GT(parsed, 100u);
+  EXPECT_GT(evaluated, 50u);
 }
 
 }  // namespace
