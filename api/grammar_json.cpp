@@ -351,11 +351,13 @@ class SpecReader {
 };
 
 Expected<std::shared_ptr<const grammar::Grammar>> validate_and_build(grammar::GrammarSpec spec) {
-  if (auto problems = grammar::validate(spec); !problems.empty())
-    return invalid_with(problems.size() == 1
-                            ? "the grammar has a problem"
-                            : "the grammar has " + std::to_string(problems.size()) + " problems",
-                        std::move(problems));
+  if (auto problems = grammar::validate(spec); !problems.empty()) {
+    // The summary first: function arguments are evaluated in no set order, so counting the
+    // problems in the same call that moves them away could count an empty vector.
+    std::string summary = problems.size() == 1 ? "the grammar has a problem"
+                                               : "the grammar has " + std::to_string(problems.size()) + " problems";
+    return invalid_with(summary, std::move(problems));
+  }
   auto built = grammar::Grammar::build(std::move(spec));
   if (!built) return built.take_error();
   return std::make_shared<const grammar::Grammar>(std::move(*built));

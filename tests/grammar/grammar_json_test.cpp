@@ -98,6 +98,19 @@ TEST(GrammarJson, ValidationProblemsOfJsonCarryPointers) {
   EXPECT_EQ(where, (std::vector<std::string>{"/rules/2/p", "/terminals/zzz"}));
 }
 
+TEST(GrammarJson, TheSummaryCountsTheProblemsItCarries) {
+  auto one = load_grammar("S -> S (1.0)\n");
+  ASSERT_FALSE(one.has_value());
+  ASSERT_EQ(one.error().problems.size(), 1u);
+  EXPECT_EQ(one.error().message.rfind("the grammar has a problem: 1:", 0), 0u) << one.error().message;
+  auto two = load_grammar("S -> a (0.5) | b (-0.5)\n@terminal zzz\n");
+  ASSERT_FALSE(two.has_value());
+  const auto n = two.error().problems.size();
+  ASSERT_GE(n, 2u);
+  EXPECT_EQ(two.error().message.rfind("the grammar has " + std::to_string(n) + " problems: ", 0), 0u)
+      << two.error().message;
+}
+
 TEST(GrammarJson, LoadGrammarTellsTheFormatsApartByContent) {
   const std::string text = grammar::testing::kPaperGrammar4;
   const std::string nltk = "S -> 'pick_far' T [1.0]\nT -> 'home' [1.0]\n";
