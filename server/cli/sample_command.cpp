@@ -1,4 +1,5 @@
-// mpseq sample --grammar G [--n N] [--seed S] [--max-depth D]: sentences of the plain PCFG.
+// mpseq sample --grammar G [--n N] [--seed S] [--max-depth D]: sentences of the grammar (no library:
+// the PCFG with its user-defined attribute conditions, docs/attributes.md).
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,7 +40,7 @@ int run_sample(const SampleArgs& args) {
 void add_sample(CLI::App& app, int& status) {
   auto args = std::make_shared<SampleArgs>();
   auto* cmd =
-      app.add_subcommand("sample", "print sentences of the plain PCFG with their trees and probabilities");
+      app.add_subcommand("sample", "print sentences of the grammar (its attribute conditions respected) with trees and probabilities");
   cmd->add_option("--grammar", args->grammar, "grammar file (text notation, NLTK or JSON)")->required();
   cmd->add_option("--n", args->n, "number of sentences (1 to 10000)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed; the same seed gives the same sentences everywhere")
