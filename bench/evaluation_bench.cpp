@@ -167,14 +167,18 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 // likewise. S -> step S | last, step consumes the waypoint target at its end and passes the
 // via-point halfway; last reaches the goal only from the final position, and step finds no
 // waypoint left there, so each level rejects at most one alternative on its first terminal and
-// nothing is ever backtracked into.
+// nothing is ever backtracked into. The mean stops 1% short of +1 (0.05 σ of the end spread): a
+// target is consumed at its most likely phase, and a mean that overshot (the fitted smoothstep
+// ends at 1.005) would meet waypoint i + 1 before phase 1, end 0.005 beyond it and drift one
+// waypoint behind within ~200 steps; short of it, the most likely phase is the end and
+// conditioning there puts the end on the waypoint.
 void BM_SequenceLength(benchmark::State& state) {
   const int steps = static_cast<int>(state.range(0));
   const auto g = grammar_of("S -> step S (0.5) | last (0.5)\n@terminal step keywords=wp\n@terminal last keywords=end\n");
   auto lib = std::make_shared<primitives::Library>();
   lib->name = "line";
   lib->dims = {"x", "y"};
-  const std::vector<Dim> move = {{0, 1, 1e4, 0.1, true}, {0, 0, 1.0, 0.0, true}};
+  const std::vector<Dim> move = {{0, 0.99, 1e4, 0.1, true}, {0, 0, 1.0, 0.0, true}};
   lib->primitives["step"] = make_promp(move);
   lib->primitives["last"] = make_promp(move);
   evaluation::Request r;

@@ -46,11 +46,11 @@ Failure& Explanation::entry(const Key& key, Failure::Assertion assertion, std::u
     order_[key] = order_.size();
     f.assertion = assertion;
     f.progress = progress;
-    f.symbol_path = path();
+    paths_[key] = path;
   } else if (progress > f.progress) {
     // The deepest occurrence is the most telling place to point at.
     f.progress = progress;
-    f.symbol_path = path();
+    paths_[key] = path;
   }
   ++f.count;
   return f;
@@ -244,6 +244,7 @@ std::vector<Failure> Explanation::failures() const {
   for (auto& [key, f] : all) {
     Failure copy = f;
     copy.message = describe(f);
+    if (auto p = paths_.find(key); p != paths_.end() && p->second) copy.symbol_path = p->second();
     out.push_back(std::move(copy));
   }
   return out;

@@ -18,6 +18,7 @@
 
 namespace mpseq::evaluation {
 
+// The symbol path of a failure, spelt out only by failures(): it must stay callable until then.
 using SymbolPath = std::function<std::vector<std::string>()>;
 
 class Explanation {
@@ -57,6 +58,7 @@ class Explanation {
   const primitives::Library& library_;
   const Request& request_;
   std::map<Key, Failure> entries_;
+  std::map<Key, SymbolPath> paths_;  // of each entry's deepest occurrence
   std::map<Key, std::uint64_t> order_;
   std::map<Key, std::vector<grammar::SymbolId>> tried_;     // terminals that failed it, in symbol order
   std::map<std::uint32_t, Failure> closest_viapoint_miss_;  // via-point index → closest miss

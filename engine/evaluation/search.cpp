@@ -18,7 +18,7 @@ Search::Search(const SearchModel& model, Budget& budget, Explanation& explanatio
 bool Search::attribute_check(const grammar::AttributeProgram::Verdict& verdict, grammar::SymbolId symbol,
                              const Partial& p, std::uint32_t node) {
   if (verdict.ok) return true;
-  explanation_.attribute_failed(symbol, verdict.reason, p.steps, [&] { return path(node, symbol); });
+  explanation_.attribute_failed(symbol, verdict.reason, p.steps, path(node, symbol));
   return false;
 }
 
@@ -47,15 +47,18 @@ void Search::prune(const Partial& base, std::vector<grammar::RuleId>& rules) {
 void Search::reset() {
   cells_.clear();
   events_.clear();
-  steps_.clear();
+  steps_.clear();  // path_cells_ stay: the explanation may still read paths of earlier draws
 }
 
-std::vector<std::string> Search::path(std::uint32_t node, grammar::SymbolId leaf) const {
-  std::vector<std::string> names{model_.grammar.symbol_name(leaf)};
-  for (std::uint32_t e = node; e != kNone; e = events_[e].node)
-    names.push_back(model_.grammar.symbol_name(events_[e].symbol));
-  std::reverse(names.begin(), names.end());
-  return names;
+SymbolPath Search::path(std::uint32_t node, grammar::SymbolId leaf) const {
+  const std::uint32_t cell = node == kNone ? kNone : events_[node].path_cell;
+  return [this, cell, leaf] {
+    std::vector<std::string> names{model_.grammar.symbol_name(leaf)};
+    for (std::uint32_t c = cell; c != kNone; c = path_cells_[c].parent)
+      names.push_back(model_.grammar.symbol_name(path_cells_[c].symbol));
+    std::reverse(names.begin(), names.end());
+    return names;
+  };
 }
 
 Search::Advance Search::advance(Partial& p) {
@@ -66,12 +69,13 @@ Search::Advance Search::advance(Partial& p) {
       // The start asserts: producible (we got here) and every via-point passed.
       ++stats_.derivations;
       if (p.state.viapoints_used < request.viapoints.size()) {
-        explanation_.viapoints_left(p.state.viapoints_used, p.steps, [&] {
-          std::uint32_t e = p.last;
-          while (e != kNone && events_[e].prev != kNone) e = events_[e].prev;
-          return e == kNone ? std::vector<std::string>{}
-                            : std::vector<std::string>{grammar.symbol_name(events_[e].symbol)};
-        });
+        std::uint32_t e = p.last;  // the root: walked once per complete derivation, as long as it
+        while (e != kNone && events_[e].prev != kNone) e = events_[e].prev;
+        explanation_.viapoints_left(p.state.viapoints_used, p.steps,
+                                    [root = e == kNone ? std::vector<std::string>{}
+                                                       : std::vector<std::string>{grammar.symbol_name(events_[e].symbol)}] {
+                                      return root;
+                                    });
         return Advance::failed;
       }
       return Advance::complete;
@@ -105,7 +109,7 @@ Search::Advance Search::advance(Partial& p) {
     if (grammar.is_nonterminal(c.symbol)) {
       if (c.depth > request.options.max_depth) {
         depth_cut_ = true;
-        explanation_.depth_cut(c.symbol, p.steps, [&] { return path(c.node, c.symbol); });
+        explanation_.depth_cut(c.symbol, p.steps, path(c.node, c.symbol));
         return Advance::failed;
       }
       return Advance::choice;
@@ -118,8 +122,7 @@ Search::Advance Search::advance(Partial& p) {
     stats_.conditionings += outcome.conditionings;
     if (outcome.miss) explanation_.viapoint_missed(c.symbol, *outcome.miss);
     if (!outcome.ok) {
-      explanation_.terminal_failed(c.symbol, outcome.failure, p.steps, p.last_terminal,
-                                   [&] { return path(c.node, c.symbol); });
+      explanation_.terminal_failed(c.symbol, outcome.failure, p.steps, p.last_terminal, path(c.node, c.symbol));
       return Advance::failed;
     }
     run.step.primitive = grammar.terminal(c.symbol).primitive;
@@ -150,6 +153,8 @@ Search::Partial Search::expand(const Partial& base, grammar::RuleId rule_id) {
   }
   events_.push_back(Event{Event::Kind::enter, base.last, c.node, c.symbol, rule_id, 0, base.state, {}});
   const auto e = static_cast<std::uint32_t>(events_.size() - 1);
+  path_cells_.push_back(PathCell{c.symbol, c.node == kNone ? kNone : events_[c.node].path_cell});
+  events_[e].path_cell = static_cast<std::uint32_t>(path_cells_.size() - 1);
   cells_.push_back(Cell{c.symbol, e, c.depth, c.next, true});
   auto cont = static_cast<std::uint32_t>(cells_.size() - 1);
   for (auto it = rule.rhs.rbegin(); it != rule.rhs.rend(); ++it) {

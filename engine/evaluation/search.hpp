@@ -64,6 +64,14 @@ class Search {
     std::uint32_t step;    // terminal: index into steps_
     AttributeState state;  // enter/terminal: in; exit: out
     std::vector<grammar::Value> values{};  // exit: the node's user attribute values
+    std::uint32_t path_cell = kNone;        // enter: this node's cell in path_cells_
+  };
+  // The symbol path of every node ever entered, append-only (backtracking never erases it), so an
+  // explanation can keep a path as a cell index and spell it out once at the end: spelling it out at
+  // each failure would cost the depth every time, quadratic in the length of a recursion.
+  struct PathCell {
+    grammar::SymbolId symbol;
+    std::uint32_t parent;
   };
   struct StepRecord {
     TerminalRun run;
@@ -97,7 +105,9 @@ class Search {
   Partial expand(const Partial& base, grammar::RuleId rule);
   Partial start(const Partial& root, grammar::SymbolId symbol);
   Next try_next(Choice& choice, Random& rng, Partial& out);
-  std::vector<std::string> path(std::uint32_t node, grammar::SymbolId leaf) const;
+  // The path from the root to `leaf` under the node entered by event `node`, as a closure that stays
+  // valid until the search is destroyed (Explanation calls it after the search).
+  SymbolPath path(std::uint32_t node, grammar::SymbolId leaf) const;
   std::vector<grammar::SymbolId> terminals_of(const Partial& p) const;
   Sequence extract(const Partial& p) const;
 
@@ -111,6 +121,7 @@ class Search {
   std::vector<Cell> cells_;
   std::vector<Event> events_;
   std::vector<StepRecord> steps_;
+  std::vector<PathCell> path_cells_;
 };
 
 }  // namespace mpseq::evaluation
