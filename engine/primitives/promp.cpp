@@ -13,7 +13,16 @@
 namespace mpseq::primitives {
 
 ProMP::ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise)
-    : basis_(basis), dims_(dims), mean_(std::move(mean)), cov_(std::move(cov)), noise_(std::move(noise)) {}
+    : ProMP(std::make_shared<const BasisTables>(basis), dims, std::move(mean), std::move(cov), std::move(noise)) {}
+
+ProMP::ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov,
+             Eigen::VectorXd noise)
+    : basis_(tables->basis()),
+      tables_(std::move(tables)),
+      dims_(dims),
+      mean_(std::move(mean)),
+      cov_(std::move(cov)),
+      noise_(std::move(noise)) {}
 
 Expected<std::shared_ptr<const ProMP>> ProMP::create(GaussianBasis basis, int dims, Eigen::VectorXd mean,
                                                      Eigen::MatrixXd cov, Eigen::VectorXd noise) {
@@ -43,25 +52,72 @@ Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
 }
 
 Gaussian ProMP::marginal(const std::vector<int>& given, double phase, bool diagonal_only) const {
-  const int n = basis_.n;
-  const Eigen::VectorXd phi = basis_.activations(phase);
+  Eigen::VectorXd phi(basis_.n), work(basis_.n);
+  tables_->activations(phase, phi);
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
-  Eigen::VectorXd block_phi(n);  // reused: this runs ~120 times per most-likely-phase search
+  marginal_into(given, phi, diagonal_only, g, work);
+  return g;
+}
+
+void ProMP::marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
+                          Gaussian& g, Eigen::VectorXd& work) const {
+  const int n = basis_.n;
+  const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   for (Eigen::Index j = 0; j < m; ++j) {
     const int dj = given[static_cast<std::size_t>(j)];
     g.mean[j] = phi.dot(mean_.segment(static_cast<Eigen::Index>(dj) * n, n));
     for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
       const int dk = given[static_cast<std::size_t>(k)];
-      block_phi.noalias() =
-          cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
-      const double c = phi.dot(block_phi);
+      work.noalias() = cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
+      const double c = phi.dot(work);
       g.cov(j, k) = c;
       g.cov(k, j) = c;
     }
     g.cov(j, j) += noise_[dj];
   }
-  return g;
+}
+
+std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& options) const {
+  // Means and (co)variances of the given dimensions at all grid phases as a few (grid x n) products.
+  const int n = basis_.n;
+  const Eigen::MatrixXd& grid = tables_->grid();
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  const bool diagonal_only = options.metric == Metric::per_dimension;
+  Eigen::MatrixXd means(grid.rows(), m);
+  std::vector<Eigen::VectorXd> covs;  // pair (j, k <= j) at j (j + 1) / 2 + k
+  covs.reserve(static_cast<std::size_t>(m * (m + 1) / 2));
+  Eigen::MatrixXd product(grid.rows(), n);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index oj = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
+    means.col(j).noalias() = grid * mean_.segment(oj, n);
+    for (Eigen::Index k = 0; k <= j; ++k) {
+      if (diagonal_only && k != j) {
+        covs.emplace_back();
+        continue;
+      }
+      const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
+      product.noalias() = grid * cov_.block(oj, ok, n, n);
+      covs.emplace_back(product.cwiseProduct(grid).rowwise().sum());
+    }
+  }
+  std::vector<Reach> out(static_cast<std::size_t>(grid.rows()));
+  Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
+  for (Eigen::Index i = 0; i < grid.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m; ++j) {
+      g.mean[j] = means(i, j);
+      for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
+        const double c = covs[static_cast<std::size_t>(j * (j + 1) / 2 + k)][i];
+        g.cov(j, k) = c;
+        g.cov(k, j) = c;
+      }
+      g.cov(j, j) += noise_[p.dims[static_cast<std::size_t>(j)]];
+    }
+    Reach& r = out[static_cast<std::size_t>(i)];
+    r = distance_from(p, g.mean, g.cov, options);
+    r.phase = static_cast<double>(i) / (kPhaseGridPoints - 1);
+  }
+  return out;
 }
 
 Gaussian ProMP::state(double phase) const {
@@ -77,15 +133,19 @@ Reach ProMP::reach(const Point& p, std::optional<double> phase, const ReachOptio
     bad.phase = phase.value_or(0.0);
     return bad;
   }
+  const bool diagonal_only = options.metric == Metric::per_dimension;  // variances are all it reads
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
+  Eigen::VectorXd phi(basis_.n), work(basis_.n);
   auto at = [&](double z) {
-    // The per-dimension metric reads only variances: skip the cross-covariances.
-    const Gaussian g = marginal(p.dims, z, options.metric == Metric::per_dimension);
+    tables_->activations(z, phi);
+    marginal_into(p.dims, phi, diagonal_only, g, work);
     Reach r = distance_from(p, g.mean, g.cov, options);
     r.phase = z;
     return r;
   };
   if (phase) return at(std::clamp(*phase, 0.0, 1.0));
-  return most_likely_phase(at);
+  return most_likely_phase(reach_on_grid(p, options), at);
 }
 
 Expected<std::shared_ptr<const Primitive>> ProMP::condition(const Point& p, double phase) const {
@@ -103,7 +163,8 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   if (m == 0) return std::make_shared<const ProMP>(*this);
   const int n = basis_.n;
   const Eigen::Index total = mean_.size();
-  const Eigen::VectorXd phi = basis_.activations(phase);
+  Eigen::VectorXd phi(n);
+  tables_->activations(phase, phi);
 
   // Psi touches one dimension's n weights per row, so Sigma Psi^T is a set of n-column blocks of
   // Sigma times phi (N x m), never a dense N x N times N x m product.
@@ -147,14 +208,15 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   Eigen::MatrixXd cov = cov_;
   cov.selfadjointView<Eigen::Lower>().rankUpdate(b_t.transpose(), -1.0);
   symmetrise_from_lower(cov);
-  return std::make_shared<const ProMP>(basis_, dims_, std::move(mean), std::move(cov), noise_);
+  return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), std::move(cov), noise_);
 }
 
 Eigen::VectorXd ProMP::endpoint() const {
   const int n = basis_.n;
-  const Eigen::VectorXd phi = basis_.activations(1.0);
+  const auto phi = tables_->grid().row(kPhaseGridPoints - 1);  // phase 1
   Eigen::VectorXd end(dims_);
-  for (int i = 0; i < dims_; ++i) end[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n));
+  for (int i = 0; i < dims_; ++i)
+    end[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n).transpose());
   return end;
 }
 
@@ -164,17 +226,16 @@ Trajectory ProMP::trajectory(int samples) const {
   t.mean.resize(samples, dims_);
   t.std.resize(samples, dims_);
   const int n = basis_.n;
-  Eigen::VectorXd phi(n);
-  for (int s = 0; s < samples; ++s) {
-    const double z = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
-    t.phase.push_back(z);
-    basis_.activations(z, phi);
-    for (int i = 0; i < dims_; ++i) {
-      const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
-      t.mean(s, i) = phi.dot(mean_.segment(offset, n));
-      const double var = phi.dot(cov_.block(offset, offset, n, n) * phi) + noise_[i];
-      t.std(s, i) = std::sqrt(std::max(var, 0.0));
-    }
+  const auto table = tables_->evenly_spaced(samples);
+  const Eigen::MatrixXd& phi = *table;
+  for (int s = 0; s < samples; ++s) t.phase.push_back(samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1));
+  // Per dimension: the means Phi mu_i and the variances diag(Phi Sigma_ii Phi^T), as products.
+  Eigen::MatrixXd product(samples, n);
+  for (int i = 0; i < dims_; ++i) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
+    t.mean.col(i).noalias() = phi * mean_.segment(offset, n);
+    product.noalias() = phi * cov_.block(offset, offset, n, n);
+    t.std.col(i) = ((product.cwiseProduct(phi).rowwise().sum().array() + noise_[i]).max(0.0)).sqrt();
   }
   return t;
 }
@@ -184,12 +245,9 @@ Eigen::MatrixXd ProMP::sample(std::uint64_t seed, int samples) const {
   Random rng(seed);
   const Eigen::VectorXd w = draw_gaussian(mean_, cov_, rng);
   const int n = basis_.n;
+  const auto table = tables_->evenly_spaced(samples);
   Eigen::MatrixXd out(samples, dims_);
-  Eigen::VectorXd phi(n);
-  for (int s = 0; s < samples; ++s) {
-    basis_.activations(samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1), phi);
-    for (int i = 0; i < dims_; ++i) out(s, i) = phi.dot(w.segment(static_cast<Eigen::Index>(i) * n, n));
-  }
+  for (int i = 0; i < dims_; ++i) out.col(i).noalias() = *table * w.segment(static_cast<Eigen::Index>(i) * n, n);
   return out;
 }
 

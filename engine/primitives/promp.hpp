@@ -9,6 +9,7 @@
 
 #include "engine/core/expected.hpp"
 #include "engine/primitives/basis.hpp"
+#include "engine/primitives/basis_tables.hpp"
 #include "engine/primitives/primitive.hpp"
 
 namespace mpseq::primitives {
@@ -45,9 +46,19 @@ class ProMP final : public Primitive {
 
   // Trusted construction (inputs already validated); use create() for anything from outside.
   ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise);
+  // The same sharing the basis tables of a ProMP with this basis (conditioning keeps them).
+  ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov,
+        Eigen::VectorXd noise);
 
  private:
+  // Mean and the given covariance entries (only variances when `diagonal_only`) at activations phi.
+  void marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
+                     Gaussian& g, Eigen::VectorXd& work) const;
+  // reach at every most-likely-phase grid point at once, from the tabulated activations.
+  std::vector<Reach> reach_on_grid(const Point& p, const ReachOptions& options) const;
+
   GaussianBasis basis_;
+  std::shared_ptr<const BasisTables> tables_;  // immutable after construction; shared
   int dims_;
   Eigen::VectorXd mean_;
   Eigen::MatrixXd cov_;

@@ -27,11 +27,10 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
     r.reachable = true;
     return r;
   }
-  const Eigen::VectorXd diff = p.values - mean;
   // The worst dimension is reported for both metrics: it says which coordinate is furthest out.
   double worst = -1.0;
   for (Eigen::Index i = 0; i < m; ++i) {
-    const double zi = standardised(diff[i], cov(i, i));
+    const double zi = standardised(p.values[i] - mean[i], cov(i, i));
     if (zi > worst) {
       worst = zi;
       r.worst_dim = p.dims[static_cast<std::size_t>(i)];
@@ -40,6 +39,7 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
   if (options.metric == Metric::per_dimension) {
     r.distance = worst;
   } else {
+    const Eigen::VectorXd diff = p.values - mean;
     Eigen::LLT<Eigen::MatrixXd> llt(cov);
     if (llt.info() == Eigen::Success) {
       r.distance = std::sqrt(std::max(0.0, llt.matrixL().solve(diff).squaredNorm()));
@@ -65,16 +65,23 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
 }
 
 Reach most_likely_phase(const std::function<Reach(double)>& at) {
-  int best = 0;
-  Reach best_reach = at(0.0);
-  best_reach.phase = 0.0;
-  for (int i = 1; i < kPhaseGridPoints; ++i) {
+  std::vector<Reach> grid(kPhaseGridPoints);
+  for (int i = 0; i < kPhaseGridPoints; ++i) {
     const double z = static_cast<double>(i) / (kPhaseGridPoints - 1);
-    Reach r = at(z);
+    grid[static_cast<std::size_t>(i)] = at(z);
+    grid[static_cast<std::size_t>(i)].phase = z;
+  }
+  return most_likely_phase(grid, at);
+}
+
+Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reach(double)>& at) {
+  int best = 0;
+  Reach best_reach = grid[0];
+  for (int i = 1; i < kPhaseGridPoints; ++i) {
+    const Reach& r = grid[static_cast<std::size_t>(i)];
     if (r.distance < best_reach.distance) {
       best = i;
       best_reach = r;
-      best_reach.phase = z;
     }
   }
   if (!std::isfinite(best_reach.distance)) return best_reach;

@@ -2,6 +2,7 @@
 // Reachability arithmetic shared by the representations: the distance of a point from a Gaussian
 // over its given dimensions, and the search for the phase where that distance is smallest.
 #include <functional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -21,6 +22,8 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
 // The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then golden-section
 // refinement in the bracket around the best grid point. The returned Reach carries that phase.
 Reach most_likely_phase(const std::function<Reach(double)>& at);
+// The same with the grid already evaluated: grid[i] is at(i / (kPhaseGridPoints - 1)), phase set.
+Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reach(double)>& at);
 
 // True when every given dimension is a valid index below `dims`, ascending, and the values finite.
 bool point_is_valid(const Point& p, int dims);
