@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/random.hpp"
+#include "engine/primitives/covariance.hpp"
 #include "engine/primitives/dmp.hpp"
 #include "engine/primitives/learning.hpp"
 #include "engine/primitives/promp.hpp"
@@ -48,9 +49,29 @@ void BM_ProMPCondition(benchmark::State& state) {
 }
 BENCHMARK(BM_ProMPCondition)->Args({2, 10})->Args({7, 20})->Args({7, 35})->Unit(benchmark::kMicrosecond);
 
-// The floor of any conditioning that returns a new covariance: copy Sigma (N x N) and subtract a
-// rank-d term B B^T (lower triangle, then mirrored), with B already known.
+// The floor of any conditioning that returns a new covariance: Sigma - B B^T (N x N, B N x d already
+// known) into a new matrix, exactly symmetric, as the conditioning does it (covariance.hpp).
 void BM_CovarianceRankUpdate(benchmark::State& state) {
+  const int dims = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const auto promp = bench_promp(dims, n);
+  Random rng(5);
+  Eigen::MatrixXd b(promp->cov().rows(), dims);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = 1e-3 * rng.normal();
+  for (auto _ : state) {
+    Eigen::MatrixXd cov = subtract_outer_product(promp->cov(), b);
+    benchmark::DoNotOptimize(cov.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_CovarianceRankUpdate)
+    ->Args({2, 10})
+    ->Args({7, 20})
+    ->Args({7, 35})
+    ->Unit(benchmark::kMicrosecond);
+
+// The same with Eigen's symmetric rank-d update (copy, SYRK on the lower triangle, mirror), for
+// comparison with the panel kernel above.
+void BM_CovarianceRankUpdateEigen(benchmark::State& state) {
   const int dims = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
   const auto promp = bench_promp(dims, n);
   Random rng(5);
@@ -64,7 +85,7 @@ void BM_CovarianceRankUpdate(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_CovarianceRankUpdate)
+BENCHMARK(BM_CovarianceRankUpdateEigen)
     ->Args({2, 10})
     ->Args({7, 20})
     ->Args({7, 35})

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Cholesky>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace mpseq::primitives {
 
@@ -36,6 +41,88 @@ void symmetrise_from_lower(Eigen::MatrixXd& cov) {
     cov.row(i).setZero();
     cov.col(i).setZero();
   }
+}
+
+namespace {
+
+// cov(a, c) - sum_k b(a, k) b(c, k), the sum taken in the order k = 0, 1, ... as the SSE2 tiles do,
+// so every entry has the same bits whichever path computed it.
+inline double downdated(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen::Index a, Eigen::Index c) {
+  double acc = 0.0;
+  for (Eigen::Index k = 0; k < b.cols(); ++k) acc += b(a, k) * b(c, k);
+  return cov(a, c) - acc;
+}
+
+}  // namespace
+
+Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b) {
+  const Eigen::Index size = cov.rows(), d = b.cols();
+  Eigen::MatrixXd out(size, size);
+  double* o = out.data();
+  // The lower triangle in panels of 4 columns; each 4 x 4 tile below the diagonal is written to
+  // its place and, transposed, to the mirror place. Diagonal tiles and ragged edges are scalar.
+  Eigen::Index j = 0;
+#if defined(__SSE2__)
+  const double* bd = b.data();
+  const double* cd = cov.data();
+  std::vector<double> panel(static_cast<std::size_t>(8 * d));  // b(j + c, k) twice, a packet each
+  for (; j + 4 <= size; j += 4) {
+    for (Eigen::Index k = 0; k < d; ++k)
+      for (int c = 0; c < 4; ++c)
+        panel[static_cast<std::size_t>(8 * k + 2 * c)] = panel[static_cast<std::size_t>(8 * k + 2 * c + 1)] = b(j + c, k);
+    for (Eigen::Index c = 0; c < 4; ++c)
+      for (Eigen::Index a = j + c; a < j + 4; ++a) o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
+    Eigen::Index i = j + 4;
+    for (; i + 4 <= size; i += 4) {
+      __m128d a00 = _mm_setzero_pd(), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00, a30 = a00,
+              a31 = a00;
+      const double* bi = bd + i;
+      const double* p = panel.data();
+      for (Eigen::Index k = 0; k < d; ++k, bi += size, p += 8) {
+        const __m128d lo = _mm_loadu_pd(bi), hi = _mm_loadu_pd(bi + 2);
+        const __m128d b0 = _mm_loadu_pd(p), b1 = _mm_loadu_pd(p + 2), b2 = _mm_loadu_pd(p + 4),
+                      b3 = _mm_loadu_pd(p + 6);
+        a00 = _mm_add_pd(a00, _mm_mul_pd(lo, b0));
+        a01 = _mm_add_pd(a01, _mm_mul_pd(hi, b0));
+        a10 = _mm_add_pd(a10, _mm_mul_pd(lo, b1));
+        a11 = _mm_add_pd(a11, _mm_mul_pd(hi, b1));
+        a20 = _mm_add_pd(a20, _mm_mul_pd(lo, b2));
+        a21 = _mm_add_pd(a21, _mm_mul_pd(hi, b2));
+        a30 = _mm_add_pd(a30, _mm_mul_pd(lo, b3));
+        a31 = _mm_add_pd(a31, _mm_mul_pd(hi, b3));
+      }
+      const double* ci = cd + j * size + i;
+      __m128d v[4][2] = {{_mm_sub_pd(_mm_loadu_pd(ci), a00), _mm_sub_pd(_mm_loadu_pd(ci + 2), a01)},
+                         {_mm_sub_pd(_mm_loadu_pd(ci + size), a10), _mm_sub_pd(_mm_loadu_pd(ci + size + 2), a11)},
+                         {_mm_sub_pd(_mm_loadu_pd(ci + 2 * size), a20), _mm_sub_pd(_mm_loadu_pd(ci + 2 * size + 2), a21)},
+                         {_mm_sub_pd(_mm_loadu_pd(ci + 3 * size), a30), _mm_sub_pd(_mm_loadu_pd(ci + 3 * size + 2), a31)}};
+      double* oi = o + j * size + i;  // v[c]: rows i..i+3 of column j + c
+      for (int c = 0; c < 4; ++c) {
+        _mm_storeu_pd(oi + c * size, v[c][0]);
+        _mm_storeu_pd(oi + c * size + 2, v[c][1]);
+      }
+      // Mirror: column i + r, rows j..j+3, holds row i + r of the tile.
+      for (int h = 0; h < 2; ++h) {
+        double* r0 = o + (i + 2 * h) * size + j;
+        double* r1 = r0 + size;
+        _mm_storeu_pd(r0, _mm_unpacklo_pd(v[0][h], v[1][h]));
+        _mm_storeu_pd(r0 + 2, _mm_unpacklo_pd(v[2][h], v[3][h]));
+        _mm_storeu_pd(r1, _mm_unpackhi_pd(v[0][h], v[1][h]));
+        _mm_storeu_pd(r1 + 2, _mm_unpackhi_pd(v[2][h], v[3][h]));
+      }
+    }
+    for (; i < size; ++i)
+      for (Eigen::Index c = 0; c < 4; ++c) o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
+  }
+#endif
+  for (; j < size; ++j)
+    for (Eigen::Index a = j; a < size; ++a) o[j * size + a] = o[a * size + j] = downdated(cov, b, a, j);
+  for (Eigen::Index i = 0; i < size; ++i) {
+    if (out(i, i) >= 0.0) continue;
+    out.row(i).setZero();
+    out.col(i).setZero();
+  }
+  return out;
 }
 
 Eigen::VectorXd draw_gaussian(const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, Random& rng) {

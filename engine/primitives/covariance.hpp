@@ -23,6 +23,11 @@ std::optional<std::string> covariance_problem(const Eigen::MatrixXd& cov);
 // zero admits no covariance), which is what the exact result would have been.
 void symmetrise_from_lower(Eigen::MatrixXd& cov);
 
+// cov - b b^T (b: N x d, d small) for a symmetric `cov`, exactly symmetric, with negative variance
+// repaired as symmetrise_from_lower does. One pass over the lower triangle in column panels: each
+// panel is copied, updated and mirrored while it is in cache, with no packing (d is tiny).
+Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b);
+
 // mean + L xi with L L^T = cov (plus a jitter of 1e-12 of the largest variance, so a PSD but
 // singular covariance factorises) and xi standard normal from `rng`.
 Eigen::VectorXd draw_gaussian(const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, Random& rng);

@@ -200,14 +200,13 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   if (llt.info() != Eigen::Success)
     return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
 
-  // With S = L L^T and B = Sigma Psi^T L^-T: K (y - Psi mu) = B L^-1 r and K Psi Sigma = B B^T.
-  const Eigen::MatrixXd b_t = llt.matrixL().solve(sigma_psi_t.transpose());  // m x N
-  const Eigen::VectorXd whitened = llt.matrixL().solve(residual);
+  // With S = L L^T and B = Sigma Psi^T L^-T (N x m): K (y - Psi mu) = B L^-1 r and K Psi Sigma = B B^T.
+  Eigen::MatrixXd& b = sigma_psi_t;
+  llt.matrixU().solveInPlace<Eigen::OnTheRight>(b);
+  llt.matrixL().solveInPlace(residual);
   Eigen::VectorXd mean = mean_;
-  mean.noalias() += b_t.transpose() * whitened;
-  Eigen::MatrixXd cov = cov_;
-  cov.selfadjointView<Eigen::Lower>().rankUpdate(b_t.transpose(), -1.0);
-  symmetrise_from_lower(cov);
+  mean.noalias() += b * residual;
+  Eigen::MatrixXd cov = subtract_outer_product(cov_, b);
   return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), std::move(cov), noise_);
 }
 
