@@ -1,0 +1,70 @@
+// The tabulated fast paths (basis tables, grid quadratic forms, the covariance downdate kernel)
+// against the plain formulas they replace.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/primitives/covariance.hpp"
+#include "engine/primitives/promp.hpp"
+#include "tests/primitives/fixtures.hpp"
+
+namespace mpseq::primitives {
+namespace {
+
+using testing::make_point;
+using testing::random_promp;
+
+// Sizes that exercise the 8-row, 2-row and scalar paths of the quadratic forms.
+TEST(ProMPTables, TrajectoryMatchesTheMarginalAtEachPhase) {
+  Random rng(41);
+  for (int n : {1, 3, 7, 10}) {
+    const auto promp = random_promp(rng, 3, n, 1e-3);
+    for (int samples : {1, 2, 9, 13, 50, 101}) {
+      const Trajectory t = promp->trajectory(samples);
+      for (int s = 0; s < samples; ++s) {
+        const Gaussian g = promp->state(t.phase[static_cast<std::size_t>(s)]);
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(t.mean(s, i), g.mean[i], 1e-12) << n << " " << samples << " " << s;
+          EXPECT_NEAR(t.std(s, i), std::sqrt(g.cov(i, i)), 1e-12) << n << " " << samples << " " << s;
+        }
+      }
+    }
+  }
+}
+
+TEST(ProMPTables, GridSearchAgreesWithReachAtTheFoundPhase) {
+  Random rng(42);
+  for (int n : {3, 10, 17}) {
+    const auto promp = random_promp(rng, 3, n, 1e-3);
+    const Point p = make_point({0, 2}, {0.1, -0.2});
+    for (Metric metric : {Metric::per_dimension, Metric::mahalanobis}) {
+      const ReachOptions options{2.0, metric};
+      const Reach best = promp->reach(p, std::nullopt, options);
+      const Reach again = promp->reach(p, best.phase, options);
+      EXPECT_NEAR(best.distance, again.distance, 1e-9 * std::max(1.0, best.distance));
+      for (int i = 0; i <= 100; ++i)
+        EXPECT_GE(promp->reach(p, i / 100.0, options).distance, best.distance - 1e-9);
+    }
+  }
+}
+
+TEST(CovarianceDowndate, MatchesTheDenseFormulaAndIsExactlySymmetric) {
+  Random rng(43);
+  for (int size : {1, 3, 4, 5, 8, 13, 40}) {
+    for (int d : {1, 2, 7}) {
+      const Eigen::MatrixXd a = testing::random_spd(rng, size);
+      Eigen::MatrixXd b(size, d);
+      for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = 0.1 * rng.normal();
+      const Eigen::MatrixXd got = subtract_outer_product(a, b);
+      const Eigen::MatrixXd want = a - b * b.transpose();
+      EXPECT_TRUE(got.isApprox(got.transpose(), 0.0)) << size << " " << d;
+      for (Eigen::Index i = 0; i < size; ++i)
+        for (Eigen::Index j = 0; j < size; ++j)
+          if (want(i, i) >= 0 && want(j, j) >= 0)
+            EXPECT_NEAR(got(i, j), want(i, j), 1e-12 * (1 + std::abs(want(i, j)))) << size << " " << d;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mpseq::primitives
