@@ -1,5 +1,8 @@
 #include "server/logging.hpp"
 
+#include <algorithm>
+#include <atomic>
+
 #include <spdlog/sinks/stdout_sinks.h>
 
 namespace mpseq::server {
@@ -16,16 +19,34 @@ std::shared_ptr<spdlog::logger> json_logger() {
   return logger;
 }
 
-void set_log_level(std::string_view level) { json_logger()->set_level(spdlog::level::from_str(std::string(level))); }
+namespace {
+std::atomic<int> configured_level{spdlog::level::info};
+}
 
-void log_event(spdlog::level::level_enum level, std::string_view msg, const nlohmann::json& fields) {
-  auto logger = json_logger();
-  if (!logger->should_log(level)) return;
+// The logger itself passes everything from info up; log_event applies the configured level, so
+// log_lifecycle can write its lines at info under a stricter one.
+void set_log_level(std::string_view level) {
+  const auto parsed = spdlog::level::from_str(std::string(level));
+  configured_level = parsed;
+  json_logger()->set_level(std::min(parsed, spdlog::level::info));
+}
+
+static void write_event(spdlog::level::level_enum level, std::string_view msg, const nlohmann::json& fields) {
   nlohmann::json object = fields.is_object() ? fields : nlohmann::json::object();
   object["msg"] = msg;
   auto text = object.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   // Drop the braces: the pattern supplies them around time and level.
-  logger->log(level, "{}", std::string_view(text).substr(1, text.size() - 2));
+  json_logger()->log(level, "{}", std::string_view(text).substr(1, text.size() - 2));
+}
+
+void log_lifecycle(std::string_view msg, const nlohmann::json& fields) {
+  if (configured_level == spdlog::level::off) return;
+  write_event(spdlog::level::info, msg, fields);
+}
+
+void log_event(spdlog::level::level_enum level, std::string_view msg, const nlohmann::json& fields) {
+  if (level < configured_level || configured_level == spdlog::level::off) return;
+  write_event(level, msg, fields);
 }
 
 }  // namespace mpseq::server

@@ -80,7 +80,7 @@ int serve(ServerConfig config) {
     return 2;
   }
   set_log_level(config.log_level);
-  log_event(spdlog::level::info, "config", {{"config", describe(config)}});
+  log_lifecycle("config", {{"config", describe(config)}});
   if (auto ok = api::check_embedded_schemas(); !ok) {
     log_event(spdlog::level::critical, "schemas broken", {{"error", ok.error().message}});
     return 1;
@@ -108,7 +108,7 @@ int serve(ServerConfig config) {
     log_event(spdlog::level::critical, "cannot listen", {{"error", port.error().message}});
     return 1;
   }
-  log_event(spdlog::level::info, "listening", {{"host", config.host}, {"port", *port}});
+  log_lifecycle("listening", {{"host", config.host}, {"port", *port}});
   std::thread listener([&http] { http.run(); });
 
   StoreLoadReport report;
@@ -125,11 +125,11 @@ int serve(ServerConfig config) {
   for (const auto& dir : config.preload) preload(**store, dir);
   service.attach_store(store->get());
   service.set_readiness(Readiness::ready);
-  log_event(spdlog::level::info, "ready", {{"port", *port}});
+  log_lifecycle("ready", {{"port", *port}});
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);
-  log_event(spdlog::level::info, "draining", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"}});
+  log_lifecycle("draining", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"}});
   service.set_readiness(Readiness::draining);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.drain_timeout_s);
   while (service.in_flight() > 0 && std::chrono::steady_clock::now() < deadline)
@@ -145,7 +145,7 @@ int serve(ServerConfig config) {
   listener.join();
   pool.shutdown();
   (*store)->close();
-  log_event(spdlog::level::info, "stopped", {});
+  log_lifecycle("stopped", {});
   return 0;
 }
 
