@@ -136,7 +136,12 @@ class AttributedSampler {
     sample_.log_probability += std::log(rule.p);
     const auto first_child = static_cast<std::uint32_t>(nodes.size());
     for (SymbolId s : rule.rhs) nodes.push_back(DerivationNode{s, std::nullopt, 1.0, {}, {}});
-    for (std::uint32_t k = 0; k < rule.rhs.size(); ++k) nodes[c.node].children.push_back(first_child + k);
+    // Fresh children: backtracking to an earlier choice truncates the nodes after its mark but
+    // leaves nodes before it that later choices expanded (a right sibling) as they were.
+    auto& children = nodes[c.node].children;
+    children.clear();
+    nodes[c.node].attributes.clear();
+    for (std::uint32_t k = 0; k < rule.rhs.size(); ++k) children.push_back(first_child + k);
     path_.push_back(Open{c.node, c.depth, std::move(frame)});
     return true;
   }

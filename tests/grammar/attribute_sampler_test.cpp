@@ -175,6 +175,59 @@ TEST(AttributeSampler, SynthesizedConditionsBacktrack) {
   }
 }
 
+// Each node is the child of exactly one parent, every child index is inside the tree, and the
+// leaves read left to right are the sample's terminals.
+void expect_consistent_tree(const Grammar& g, const Sample& s) {
+  const auto& nodes = s.tree.nodes;
+  std::vector<int> parents(nodes.size(), 0);
+  for (const auto& n : nodes)
+    for (auto c : n.children) {
+      ASSERT_LT(c, nodes.size());
+      ++parents[c];
+    }
+  for (std::size_t i = 1; i < nodes.size(); ++i) EXPECT_EQ(parents[i], 1) << "node " << i;
+  std::vector<SymbolId> leaves;
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const auto i = stack.back();
+    stack.pop_back();
+    if (g.is_terminal(nodes[i].symbol)) leaves.push_back(nodes[i].symbol);
+    for (auto it = nodes[i].children.rbegin(); it != nodes[i].children.rend(); ++it) stack.push_back(*it);
+  }
+  EXPECT_EQ(leaves, s.terminals);
+}
+
+// Regression (fuzz_grammar_notation, heap-use-after-free): B is expanded, its child's condition
+// fails, and backtracking goes back into A, before B. B's node is kept but must be expanded
+// afresh, not appended to.
+TEST(AttributeSampler, BacktrackingIntoALeftSiblingExpandsTheRightOneAfresh) {
+  const Grammar g = build(
+      "@attribute A synthesized int n\n@attribute B inherited int n\n@attribute C inherited int n\n"
+      "START -> A B (1.00)\n  B.n = A.n\n"
+      "A -> a (0.50)\n  A.n = 1\nA -> a A (0.50)\n  A1.n = A2.n + 1\n"
+      "B -> C (1.00)\n  C.n = B.n\n"
+      "C -> c (1.00)\n  cond(C.n == 3)\n");
+  auto samples = sample(g, 200, 11);
+  ASSERT_TRUE(samples) << samples.error().message;
+  for (const auto& s : *samples) {
+    EXPECT_EQ(sentence(g, s), "aaac");
+    EXPECT_EQ(s.tree.nodes.size(), 10u);  // START, A, a, A, a, A, a, B, C, c
+    expect_consistent_tree(g, s);
+  }
+}
+
+// The fuzzer's input itself: aⁿbⁿcⁿ with a C that can never end. A clear error, not a crash.
+TEST(AttributeSampler, AnUnsatisfiableRightSiblingIsAnErrorAfterBacktracking) {
+  std::string text = read_example("anbncn/anbncn.txt");
+  const auto at = text.find("cond(C.n == 1)");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "cond(C.n == 0)");
+  const Grammar g = build(text);
+  auto samples = sample(g, 7, 2);
+  ASSERT_FALSE(samples);
+  EXPECT_NE(samples.error().message.find("attribute conditions"), std::string::npos) << samples.error().message;
+}
+
 TEST(AttributeSampler, RunTimeErrorsMakeTheRuleUnproducible) {
   // 10 / S.zero divides by zero: the first rule can never be used, the second always is.
   const Grammar g =
