@@ -31,6 +31,9 @@ struct Response {
   std::string content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
+  // For metrics: what an evaluation came to ("solved", "unsolvable", "budget_exhausted"), set by
+  // the handlers that evaluate, so the transport need not parse the body to find out.
+  std::string outcome;
 };
 
 // Resolves stored grammars and libraries by id or name. The server backs it with the store;

@@ -7,16 +7,33 @@
 
 namespace mpseq::api {
 
+SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id) {
+  SequenceAnswer answer;
+  auto job = sequence_job_from_json(body, context);
+  if (!job) {
+    answer.problem = problem(job.error(), request_id);
+    return answer;
+  }
+  const evaluation::Control control{context.cancel, context.progress};
+  auto result = evaluation::evaluate(*job->grammar, *job->library, job->request, control);
+  if (!result) {
+    answer.problem = problem(result.error(), request_id);
+    return answer;
+  }
+  answer.ok = true;
+  answer.outcome = evaluation::to_string(result->status);
+  answer.result = sequence_result_to_json(*result, *job);
+  return answer;
+}
+
 Response handle_sequence(const Request& request, const Context& context) {
   auto body = parse_json_body(request.body);
   if (!body) return problem(body.error(), request.request_id);
-  auto job = sequence_job_from_json(*body, context);
-  if (!job) return problem(job.error(), request.request_id);
-  const evaluation::Control control{context.cancel, context.progress};
-  auto result = evaluation::evaluate(*job->grammar, *job->library, job->request, control);
-  if (!result) return problem(result.error(), request.request_id);
-  const auto json = sequence_result_to_json(*result, *job);
-  return json_response(200, json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  auto answer = answer_sequence(*body, context, request.request_id);
+  if (!answer.ok) return answer.problem;
+  auto response = json_response(200, answer.result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  response.outcome = std::move(answer.outcome);
+  return response;
 }
 
 }  // namespace mpseq::api

@@ -11,10 +11,7 @@
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
-#if __has_include("api/sequence_handler.hpp")
 #include "api/sequence_handler.hpp"
-#define MPSEQ_HAVE_SEQUENCE_HANDLER 1
-#endif
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 
@@ -183,19 +180,9 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
                            {"seed", m.seed}};
   if (!m.options.empty()) sequence_request["options"] = m.options;
 
-  Request inner;
-  inner.body = sequence_request.dump();
-  inner.request_id = request.request_id;
-#ifdef MPSEQ_HAVE_SEQUENCE_HANDLER
-  Response sequence = handle_sequence(inner, ctx);
-#else
-  Response sequence =
-      problem(503, "Service Unavailable", "the sequence evaluation is not built in", {}, request.request_id);
-#endif
-  if (sequence.status >= 400) return sequence;
-  json sequence_json = json::parse(sequence.body, nullptr, false);
-  if (sequence_json.is_discarded())
-    return problem(500, "Internal Server Error", "the sequence response is not JSON", {}, request.request_id);
+  // The sequence request and its answer stay JSON values: no text round trip inside one request.
+  auto sequence = answer_sequence(sequence_request, ctx, request.request_id);
+  if (!sequence.ok) return sequence.problem;
 
   std::vector<std::string> left;
   for (const auto& s : m.stones)
@@ -205,8 +192,10 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
               {"board", chosen->after.str()},
               {"outcome", ttt::to_string(chosen->after.outcome())},
               {"stones", left},
-              {"sequence", std::move(sequence_json)}};
-  return json_response(200, out.dump());
+              {"sequence", std::move(sequence.result)}};
+  auto response = json_response(200, out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  response.outcome = std::move(sequence.outcome);
+  return response;
 }
 
 }  // namespace mpseq::api

@@ -42,9 +42,16 @@ std::string outcome_of(const HttpResponse& r) {
   if (r.status == 499) return "cancelled";
   if (r.status >= 500) return "error";
   if (r.status >= 400) return "invalid";
-  const auto body = json::parse(r.body, nullptr, false);
-  if (body.is_object() && body.contains("status") && body["status"].is_string()) return body["status"];
-  return "ok";
+  return r.outcome.empty() ? "ok" : r.outcome;  // the handler says; never a parse of the body
+}
+
+// A handler's JSON object with "id" added in front, as text: the body can be large (trajectories)
+// and parsing it again only to add one member would cost more than the evaluation.
+std::string with_id(const std::string& object, const std::string& id) {
+  const std::string member = "\"id\":" + json(id).dump();
+  if (object.size() < 2 || object.front() != '{') return "{" + member + "}";
+  const bool empty = object.find_first_not_of(" \t\r\n", 1) == object.size() - 1;
+  return "{" + member + (empty ? "" : ",") + object.substr(1);
 }
 
 // A sequence request as the handler should see it: no "wait" (an HTTP matter), and a deadline no
@@ -296,13 +303,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
 
   // The finished body: the handler's answer with our id (or, for a failure, the problem).
   auto finish_body = [id](const api::Response& r, bool cancelled, std::uint64_t progress) {
-    if (r.status >= 200 && r.status < 300) {
-      auto j = json::parse(r.body, nullptr, false);
-      if (j.is_object()) {
-        j["id"] = id;
-        return j.dump();
-      }
-    }
+    if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{') return with_id(r.body, id);
     if (cancelled)
       return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
     return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
