@@ -15,6 +15,7 @@
 #include "api/sequence_handler.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/promp.hpp"
+#include "tests/support/pick_and_place.hpp"  // the grammar (4) fixture the tests use
 
 namespace {
 
@@ -72,17 +73,7 @@ primitives::Point point(std::vector<int> dims, std::vector<double> values) {
 
 // The paper's pick-and-place task: stones near and far, fields left and right (as tests/support).
 struct TicTacToe {
-  std::shared_ptr<const grammar::Grammar> grammar = grammar_of(R"(@name tictactoe
-START -> MOVE (1.00)
-MOVE -> pick_near TO (0.40) | pick_far TO (0.60)
-TO -> LEFT home (0.47) | RIGHT home (0.53)
-LEFT -> close place_left open (1.00)
-RIGHT -> close place_right open (1.00)
-@terminal pick_near keywords=stone
-@terminal pick_far keywords=stone
-@terminal place_left keywords=field
-@terminal place_right keywords=field
-)");
+  std::shared_ptr<const grammar::Grammar> grammar = grammar_of(std::string(testing::kPickAndPlaceGrammar));
   std::shared_ptr<primitives::Library> library = [] {
     auto lib = std::make_shared<primitives::Library>();
     lib->name = "tictactoe";
