@@ -9,6 +9,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 namespace mpseq::primitives {
 
@@ -55,17 +58,24 @@ inline double downdated(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Ei
 
 }  // namespace
 
-Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b) {
-  const Eigen::Index size = cov.rows(), d = b.cols();
-  Eigen::MatrixXd out(size, size);
-  double* o = out.data();
-  // The lower triangle in panels of 4 columns; each 4 x 4 tile below the diagonal is written to
-  // its place and, transposed, to the mirror place. Diagonal tiles and ragged edges are scalar.
-  Eigen::Index j = 0;
+namespace {
+
+void downdate_scalar(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen::Index from, double* o) {
+  const Eigen::Index size = cov.rows();
+  for (Eigen::Index j = from; j < size; ++j)
+    for (Eigen::Index a = j; a < size; ++a) o[j * size + a] = o[a * size + j] = downdated(cov, b, a, j);
+}
+
 #if defined(__SSE2__)
+// The lower triangle in panels of 4 columns; each 4 x 4 tile below the diagonal is written to its
+// place and, transposed, to the mirror place. Diagonal tiles and ragged edges are scalar. Returns
+// the first column it left to the scalar loop.
+Eigen::Index downdate_sse2(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, double* o) {
+  const Eigen::Index size = cov.rows(), d = b.cols();
   const double* bd = b.data();
   const double* cd = cov.data();
   std::vector<double> panel(static_cast<std::size_t>(8 * d));  // b(j + c, k) twice, a packet each
+  Eigen::Index j = 0;
   for (; j + 4 <= size; j += 4) {
     for (Eigen::Index k = 0; k < d; ++k)
       for (int c = 0; c < 4; ++c)
@@ -114,9 +124,126 @@ Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::
     for (; i < size; ++i)
       for (Eigen::Index c = 0; c < 4; ++c) o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
   }
+  return j;
+}
 #endif
-  for (; j < size; ++j)
-    for (Eigen::Index a = j; a < size; ++a) o[j * size + a] = o[a * size + j] = downdated(cov, b, a, j);
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Stores the 4 x 4 tile whose columns are v0..v3 (rows i..i+3 of columns j..j+3) transposed at its
+// mirror place: column i + r, rows j..j+3.
+__attribute__((target("avx"))) inline void store_mirror(double* o, Eigen::Index size, Eigen::Index i,
+                                                        Eigen::Index j, __m256d v0, __m256d v1, __m256d v2,
+                                                        __m256d v3) {
+  const __m256d t0 = _mm256_unpacklo_pd(v0, v1), t1 = _mm256_unpackhi_pd(v0, v1);
+  const __m256d t2 = _mm256_unpacklo_pd(v2, v3), t3 = _mm256_unpackhi_pd(v2, v3);
+  _mm256_storeu_pd(o + i * size + j, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(o + (i + 1) * size + j, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_storeu_pd(o + (i + 2) * size + j, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_storeu_pd(o + (i + 3) * size + j, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+// The SSE2 scheme four lanes wide: panels of 4 columns, tiles of 8 rows (then 4) x 4 columns, the
+// same multiply-then-add per k for every entry. Returns the first column left to the scalar loop.
+__attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
+                                                         double* o) {
+  const Eigen::Index size = cov.rows(), d = b.cols();
+  const double* bd = b.data();
+  const double* cd = cov.data();
+  Eigen::Index j = 0;
+  for (; j + 4 <= size; j += 4) {
+    for (Eigen::Index c = 0; c < 4; ++c)
+      for (Eigen::Index a = j + c; a < j + 4; ++a) o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
+    Eigen::Index i = j + 4;
+    for (; i + 8 <= size; i += 8) {
+      __m256d a0l = _mm256_setzero_pd(), a0h = a0l, a1l = a0l, a1h = a0l, a2l = a0l, a2h = a0l, a3l = a0l,
+              a3h = a0l;
+      const double* bi = bd + i;
+      const double* bj = bd + j;
+      for (Eigen::Index k = 0; k < d; ++k, bi += size, bj += size) {
+        const __m256d lo = _mm256_loadu_pd(bi), hi = _mm256_loadu_pd(bi + 4);
+        const __m256d c0 = _mm256_broadcast_sd(bj), c1 = _mm256_broadcast_sd(bj + 1),
+                      c2 = _mm256_broadcast_sd(bj + 2), c3 = _mm256_broadcast_sd(bj + 3);
+        a0l = _mm256_add_pd(a0l, _mm256_mul_pd(lo, c0));
+        a0h = _mm256_add_pd(a0h, _mm256_mul_pd(hi, c0));
+        a1l = _mm256_add_pd(a1l, _mm256_mul_pd(lo, c1));
+        a1h = _mm256_add_pd(a1h, _mm256_mul_pd(hi, c1));
+        a2l = _mm256_add_pd(a2l, _mm256_mul_pd(lo, c2));
+        a2h = _mm256_add_pd(a2h, _mm256_mul_pd(hi, c2));
+        a3l = _mm256_add_pd(a3l, _mm256_mul_pd(lo, c3));
+        a3h = _mm256_add_pd(a3h, _mm256_mul_pd(hi, c3));
+      }
+      const double* ci = cd + j * size + i;
+      const __m256d v0l = _mm256_sub_pd(_mm256_loadu_pd(ci), a0l), v0h = _mm256_sub_pd(_mm256_loadu_pd(ci + 4), a0h);
+      const __m256d v1l = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1l),
+                    v1h = _mm256_sub_pd(_mm256_loadu_pd(ci + size + 4), a1h);
+      const __m256d v2l = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2l),
+                    v2h = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size + 4), a2h);
+      const __m256d v3l = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size), a3l),
+                    v3h = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size + 4), a3h);
+      double* oi = o + j * size + i;
+      _mm256_storeu_pd(oi, v0l);
+      _mm256_storeu_pd(oi + 4, v0h);
+      _mm256_storeu_pd(oi + size, v1l);
+      _mm256_storeu_pd(oi + size + 4, v1h);
+      _mm256_storeu_pd(oi + 2 * size, v2l);
+      _mm256_storeu_pd(oi + 2 * size + 4, v2h);
+      _mm256_storeu_pd(oi + 3 * size, v3l);
+      _mm256_storeu_pd(oi + 3 * size + 4, v3h);
+      store_mirror(o, size, i, j, v0l, v1l, v2l, v3l);
+      store_mirror(o, size, i + 4, j, v0h, v1h, v2h, v3h);
+    }
+    for (; i + 4 <= size; i += 4) {
+      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+      const double* bi = bd + i;
+      const double* bj = bd + j;
+      for (Eigen::Index k = 0; k < d; ++k, bi += size, bj += size) {
+        const __m256d r = _mm256_loadu_pd(bi);
+        a0 = _mm256_add_pd(a0, _mm256_mul_pd(r, _mm256_broadcast_sd(bj)));
+        a1 = _mm256_add_pd(a1, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 1)));
+        a2 = _mm256_add_pd(a2, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 2)));
+        a3 = _mm256_add_pd(a3, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 3)));
+      }
+      const double* ci = cd + j * size + i;
+      const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(ci), a0), v1 = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1),
+                    v2 = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2),
+                    v3 = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size), a3);
+      double* oi = o + j * size + i;
+      _mm256_storeu_pd(oi, v0);
+      _mm256_storeu_pd(oi + size, v1);
+      _mm256_storeu_pd(oi + 2 * size, v2);
+      _mm256_storeu_pd(oi + 3 * size, v3);
+      store_mirror(o, size, i, j, v0, v1, v2, v3);
+    }
+    for (; i < size; ++i)
+      for (Eigen::Index c = 0; c < 4; ++c) o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
+  }
+  return j;
+}
+#endif
+
+}  // namespace
+
+Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, VectorPath path) {
+  const Eigen::Index size = cov.rows();
+  Eigen::MatrixXd out(size, size);
+  double* o = out.data();
+  Eigen::Index scalar_from = 0;
+  if (!vector_path_available(path)) path = VectorPath::scalar;
+  switch (path) {
+    case VectorPath::avx:
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+      scalar_from = downdate_avx(cov, b, o);
+#endif
+      break;
+    case VectorPath::sse2:
+#if defined(__SSE2__)
+      scalar_from = downdate_sse2(cov, b, o);
+#endif
+      break;
+    case VectorPath::scalar:
+      break;
+  }
+  downdate_scalar(cov, b, scalar_from, o);
   for (Eigen::Index i = 0; i < size; ++i) {
     if (out(i, i) >= 0.0) continue;
     out.row(i).setZero();

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/random.hpp"
+#include "engine/primitives/vector_path.hpp"
 
 namespace mpseq::primitives {
 
@@ -25,8 +26,10 @@ void symmetrise_from_lower(Eigen::MatrixXd& cov);
 
 // cov - b b^T (b: N x d, d small) for a symmetric `cov`, exactly symmetric, with negative variance
 // repaired as symmetrise_from_lower does. One pass over the lower triangle in column panels: each
-// panel is copied, updated and mirrored while it is in cache, with no packing (d is tiny).
-Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b);
+// panel is copied, updated and mirrored while it is in cache, with no packing (d is tiny). Every
+// `path` gives the same bits (a path the CPU lacks falls back on scalar); the default is the widest.
+Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
+                                       VectorPath path = widest_vector_path());
 
 // mean + L xi with L L^T = cov (plus a jitter of 1e-12 of the largest variance, so a PSD but
 // singular covariance factorises) and xi standard normal from `rng`.

@@ -7,78 +7,11 @@
 
 #include <Eigen/Cholesky>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "engine/primitives/covariance.hpp"
+#include "engine/primitives/quadratic_forms.hpp"
 #include "engine/primitives/reach_search.hpp"
 
 namespace mpseq::primitives {
-
-namespace {
-
-// out[r] = phi_r^T sigma phi_r for every row phi_r of `phi` (column-major, rows x n) and a symmetric
-// n x n `sigma` (lower triangle read): per row, q = sum_k 2 phi_k (sigma_kk phi_k / 2 + sum_{l>k}
-// sigma_lk phi_l) in that order, vectorised across rows (4 packets of 2 rows at a time, so four
-// independent chains) and scalar for a last odd row with the same order, so the same bits. Small n
-// makes a matrix product spend its time packing.
-void quadratic_forms(const Eigen::MatrixXd& phi, const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& sigma,
-                     Eigen::Ref<Eigen::VectorXd> out) {
-  const Eigen::Index rows = phi.rows(), n = phi.cols();
-  const double* p = phi.data();
-  Eigen::Index r = 0;
-#if defined(__SSE2__)
-  for (; r + 8 <= rows; r += 8) {
-    __m128d q0 = _mm_setzero_pd(), q1 = q0, q2 = q0, q3 = q0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double* pk = p + k * rows + r;
-      const __m128d half = _mm_set1_pd(0.5 * sigma(k, k)), two = _mm_set1_pd(2.0);
-      const __m128d p0 = _mm_loadu_pd(pk), p1 = _mm_loadu_pd(pk + 2), p2 = _mm_loadu_pd(pk + 4), p3 = _mm_loadu_pd(pk + 6);
-      __m128d t0 = _mm_mul_pd(half, p0), t1 = _mm_mul_pd(half, p1), t2 = _mm_mul_pd(half, p2), t3 = _mm_mul_pd(half, p3);
-      for (Eigen::Index l = k + 1; l < n; ++l) {
-        const double* pl = p + l * rows + r;
-        const __m128d s = _mm_set1_pd(sigma(l, k));
-        t0 = _mm_add_pd(t0, _mm_mul_pd(s, _mm_loadu_pd(pl)));
-        t1 = _mm_add_pd(t1, _mm_mul_pd(s, _mm_loadu_pd(pl + 2)));
-        t2 = _mm_add_pd(t2, _mm_mul_pd(s, _mm_loadu_pd(pl + 4)));
-        t3 = _mm_add_pd(t3, _mm_mul_pd(s, _mm_loadu_pd(pl + 6)));
-      }
-      q0 = _mm_add_pd(q0, _mm_mul_pd(two, _mm_mul_pd(p0, t0)));
-      q1 = _mm_add_pd(q1, _mm_mul_pd(two, _mm_mul_pd(p1, t1)));
-      q2 = _mm_add_pd(q2, _mm_mul_pd(two, _mm_mul_pd(p2, t2)));
-      q3 = _mm_add_pd(q3, _mm_mul_pd(two, _mm_mul_pd(p3, t3)));
-    }
-    _mm_storeu_pd(out.data() + r, q0);
-    _mm_storeu_pd(out.data() + r + 2, q1);
-    _mm_storeu_pd(out.data() + r + 4, q2);
-    _mm_storeu_pd(out.data() + r + 6, q3);
-  }
-  for (; r + 2 <= rows; r += 2) {
-    __m128d q = _mm_setzero_pd();
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const __m128d pk = _mm_loadu_pd(p + k * rows + r);
-      __m128d t = _mm_mul_pd(_mm_set1_pd(0.5 * sigma(k, k)), pk);
-      for (Eigen::Index l = k + 1; l < n; ++l)
-        t = _mm_add_pd(t, _mm_mul_pd(_mm_set1_pd(sigma(l, k)), _mm_loadu_pd(p + l * rows + r)));
-      q = _mm_add_pd(q, _mm_mul_pd(_mm_set1_pd(2.0), _mm_mul_pd(pk, t)));
-    }
-    _mm_storeu_pd(out.data() + r, q);
-  }
-#endif
-  for (; r < rows; ++r) {
-    double q = 0.0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double pk = p[k * rows + r];
-      double t = (0.5 * sigma(k, k)) * pk;
-      for (Eigen::Index l = k + 1; l < n; ++l) t = t + sigma(l, k) * p[l * rows + r];
-      q = q + 2.0 * (pk * t);
-    }
-    out[r] = q;
-  }
-}
-
-}  // namespace
 
 ProMP::ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise)
     : ProMP(std::make_shared<const BasisTables>(basis), dims, std::move(mean), std::move(cov), std::move(noise)) {}

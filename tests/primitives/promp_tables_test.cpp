@@ -1,11 +1,15 @@
 // The tabulated fast paths (basis tables, grid quadratic forms, the covariance downdate kernel)
 // against the plain formulas they replace.
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/promp.hpp"
+#include "engine/primitives/quadratic_forms.hpp"
+#include "engine/primitives/vector_path.hpp"
 #include "tests/primitives/fixtures.hpp"
 
 namespace mpseq::primitives {
@@ -60,8 +64,57 @@ TEST(CovarianceDowndate, MatchesTheDenseFormulaAndIsExactlySymmetric) {
       EXPECT_TRUE(got.isApprox(got.transpose(), 0.0)) << size << " " << d;
       for (Eigen::Index i = 0; i < size; ++i)
         for (Eigen::Index j = 0; j < size; ++j)
-          if (want(i, i) >= 0 && want(j, j) >= 0)
+          if (want(i, i) >= 0 && want(j, j) >= 0) {
             EXPECT_NEAR(got(i, j), want(i, j), 1e-12 * (1 + std::abs(want(i, j)))) << size << " " << d;
+          }
+    }
+  }
+}
+
+// Results must not depend on the CPU: every vector path the CPU has gives the scalar path's bits.
+// Sizes cover the full tiles, the narrower tiles and the scalar edges of each path.
+std::vector<VectorPath> available_paths() {
+  std::vector<VectorPath> paths;
+  for (VectorPath p : {VectorPath::sse2, VectorPath::avx})
+    if (vector_path_available(p)) paths.push_back(p);
+  return paths;
+}
+
+TEST(VectorPaths, DowndateGivesTheScalarBitsOnEveryPath) {
+  Random rng(44);
+  EXPECT_TRUE(vector_path_available(widest_vector_path()));
+  for (int size : {1, 3, 4, 5, 7, 8, 11, 12, 13, 16, 21, 40, 140}) {
+    for (int d : {1, 2, 4, 7}) {
+      const Eigen::MatrixXd a = testing::random_spd(rng, size);
+      Eigen::MatrixXd b(size, d);
+      for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = 0.1 * rng.normal();
+      const Eigen::MatrixXd scalar = subtract_outer_product(a, b, VectorPath::scalar);
+      for (VectorPath path : available_paths()) {
+        const Eigen::MatrixXd got = subtract_outer_product(a, b, path);
+        EXPECT_EQ(0, std::memcmp(got.data(), scalar.data(), sizeof(double) * static_cast<std::size_t>(got.size())))
+            << to_string(path) << " " << size << " " << d;
+      }
+    }
+  }
+}
+
+TEST(VectorPaths, QuadraticFormsGiveTheScalarBitsOnEveryPath) {
+  Random rng(45);
+  for (int n : {1, 2, 5, 10, 20}) {
+    const Eigen::MatrixXd sigma = testing::random_spd(rng, n);
+    for (int rows : {1, 2, 3, 4, 5, 8, 15, 16, 17, 50, 101}) {
+      Eigen::MatrixXd phi(rows, n);
+      for (Eigen::Index i = 0; i < phi.size(); ++i) phi.data()[i] = std::abs(rng.normal());
+      Eigen::VectorXd scalar(rows), got(rows);
+      quadratic_forms(phi, sigma, scalar, VectorPath::scalar);
+      for (Eigen::Index r = 0; r < rows; ++r)  // and the scalar path is the quadratic form
+        EXPECT_NEAR(scalar[r], phi.row(r).dot(sigma * phi.row(r).transpose()), 1e-12 * (1 + std::abs(scalar[r])));
+      for (VectorPath path : available_paths()) {
+        got.setConstant(std::nan(""));
+        quadratic_forms(phi, sigma, got, path);
+        EXPECT_EQ(0, std::memcmp(got.data(), scalar.data(), sizeof(double) * static_cast<std::size_t>(rows)))
+            << to_string(path) << " " << n << " " << rows;
+      }
     }
   }
 }
