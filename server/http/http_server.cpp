@@ -2,6 +2,9 @@
 
 #include <httplib.h>
 
+#include <chrono>
+#include <thread>
+
 #include "api/problem.hpp"
 #include "server/http/connection_probe.hpp"
 #include "server/http/request_id.hpp"
@@ -177,6 +180,13 @@ Expected<int> HttpServer::bind() {
 
 bool HttpServer::run() { return server_->listen_after_bind(); }
 
-void HttpServer::stop() { server_->stop(); }
+void HttpServer::stop() {
+  // httplib ignores a stop() that comes before listen_after_bind() has started its accept loop, and
+  // run() is then never left: a start that fails right after bind() (the store cannot be opened)
+  // hung in join(). Wait, boundedly, for the loop to be running; run() is started just after bind().
+  for (int i = 0; i < 5000 && !server_->is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  server_->stop();
+}
 
 }  // namespace mpseq::server

@@ -5,7 +5,9 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "api/resource_handlers.hpp"
@@ -78,8 +80,14 @@ Expected<std::unique_ptr<SqliteStore>> SqliteStore::open(const std::string& dir,
   store->max_sequences_ = max_sequences;
   const auto lock_path = (std::filesystem::path(dir) / "mpseq.lock").string();
   store->lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
-  if (store->lock_fd_ < 0 || flock(store->lock_fd_, LOCK_EX | LOCK_NB) != 0)
-    return Error{ErrorCode::internal, "the data directory " + dir + " is in use by another mpseq (or not writable)", {}};
+  // The cause named: a read-only or unwritable directory is not the same fix as a second server.
+  if (store->lock_fd_ < 0)
+    return Error{ErrorCode::internal,
+                 "the data directory " + dir + " is not writable: cannot open " + lock_path + ": " +
+                     std::strerror(errno),
+                 {}};
+  if (flock(store->lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    return Error{ErrorCode::internal, "the data directory " + dir + " is in use by another mpseq", {}};
   const auto path = (std::filesystem::path(dir) / "mpseq.sqlite3").string();
   if (sqlite3_open_v2(path.c_str(), &store->db_,
                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
