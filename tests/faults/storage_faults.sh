@@ -4,8 +4,13 @@
 # already stored, lose nothing it acknowledged, leave SQLite's integrity check passing, and recover
 # once space or write access comes back.
 #
-# The data directory is a small tmpfs (`mount -t tmpfs -o size=…`), remounted read-only or larger
-# while the server runs: that needs root with CAP_SYS_ADMIN (CI's machine has it). Without it the
+# The data directory is a small tmpfs (`mount -t tmpfs -o size=…`), remounted larger while the
+# server runs and read-only between runs: that needs root with CAP_SYS_ADMIN (CI's machine has it).
+# Linux refuses to remount a filesystem read-only while a process has a file on it open for writing
+# ("mount point is busy": mpseq keeps the SQLite store and its lock open), so a data directory
+# cannot turn read-only under a running server; the read-only case is a server started on one.
+# Acceptable there: refusing to start, non-zero with a message naming the cause, or serving reads
+# while every write answers a 5xx problem+json naming it. Never a hang. Without CAP_SYS_ADMIN the
 # read-only case falls back to running the server as `nobody` on a directory it may not write
 # (the full case has no unprivileged equivalent and is skipped, said so in the output).
 set -uo pipefail
@@ -26,6 +31,42 @@ problem_of() {  # the last upload's answer: "STATUS CONTENT-TYPE DETAIL"
        --data-binary "$1" -w '%{http_code}' "$BASE/v1/grammars"
   echo " $(tr -d '\r' <"$WORK/headers" | awk -F': ' 'tolower($1) == "content-type" {print $2}')" \
        "$(jq -r '(.detail // "") + " " + (.title // "")' "$WORK/body" 2>/dev/null)"
+}
+
+# start_readonly LABEL DATA_DIR KNOWN_ID [runner...]: starts mpseq (through the runner, e.g. setpriv)
+# on a data directory it cannot write and checks one of the acceptable outcomes (see the top).
+# KNOWN_ID, when not empty, is a grammar already in the store that must stay readable if it serves.
+start_readonly() {
+  local label="$1" data="$2" known="$3"; shift 3
+  local log="$WORK/ro-$label.log" pid rc port="" waited
+  "$@" "$BIN" serve --host 127.0.0.1 --port 0 --data-dir "$data" >"$log" 2>&1 &
+  pid=$!
+  MPSEQ_STARTED_PIDS+=("$pid")
+  for waited in $(seq 1 300); do  # 30 s: ready, or gone
+    port=$(grep -m1 '"msg":"ready"' "$log" | grep -o '"port":[0-9]*' | cut -d: -f2)
+    [ -n "$port" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if [ -n "$port" ]; then
+    BASE="http://127.0.0.1:$port"
+    local answer
+    answer="$(problem_of "$(grammar_body "ro$label" 3)")"
+    check "$label: serves, and a write says why it fails: $answer" \
+      matches "$answer" '^(500|503|507) application/problem\+json.*(read.?only|readonly|write|permission)'
+    [ -z "$known" ] || check "$label: serves, and reads what is stored" \
+      equals "$(curl -s "$BASE/v1/grammars/$known" | jq -r '.id // empty')" "$known"
+    check "$label: serves, and /healthz answers" equals "$(curl -s -o /dev/null -w '%{http_code}' "$BASE/healthz")" 200
+    mpseq_stop "$pid"
+  elif kill -0 "$pid" 2>/dev/null; then
+    check "$label: neither ready nor exited after 30 s (a hang); its log: $(tail -n 3 "$log")" false
+    mpseq_stop "$pid" KILL
+  else
+    wait "$pid"; rc=$?
+    check "$label: refuses to start, exit status non-zero ($rc)" test "$rc" -ne 0
+    check "$label: the error names the cause: $(grep -m1 '"level":"critical"' "$log")" \
+      matches "$(grep '"level":"critical"' "$log")" 'read.?only|readonly|not writable|permission denied'
+  fi
 }
 
 if [ "$can_mount" -eq 1 ]; then
@@ -68,57 +109,36 @@ if [ "$can_mount" -eq 1 ]; then
   done <"$WORK/acked"
   check "full: all acknowledged uploads present after restart" equals "$missing" 0
 
-  # --- Read-only while running ------------------------------------------------------------------
+  # --- Read-only ----------------------------------------------------------------------------------
   read -r code before < <(upload grammars "$(grammar_body "beforero" 3)")
+  check "read-only: an upload before ($code)" test -n "$before"
+  mpseq_stop "$S_PID"
+  check "read-only: integrity before" equals "$(integrity "$DATA/mpseq.sqlite3")" ok
   mount -o remount,ro "$MNT"
-  answer="$(problem_of "$(grammar_body "duringro" 3)")"
-  check "read-only: a clear error (5xx problem+json naming it): $answer" \
-    matches "$answer" '^(500|503|507) application/problem\+json.*(read.?only|readonly|write|permission)'
-  check "read-only: reads still served" equals "$(curl -s "$BASE/v1/grammars/$before" | jq -r '.id // empty')" "$before"
-  check "read-only: /healthz still answers" equals "$(curl -s -o /dev/null -w '%{http_code}' "$BASE/healthz")" 200
+  check "read-only: the tmpfs is remounted read-only" matches "$(findmnt -no OPTIONS "$MNT")" '(^|,)ro(,|$)'
+  start_readonly "read-only store" "$DATA" "$before"
+  # A data directory that does not exist yet and cannot be created.
+  start_readonly "read-only, no data directory" "$MNT/absent" ""
+  check "read-only: the store is intact" equals "$(integrity "$DATA/mpseq.sqlite3")" ok
   mount -o remount,rw "$MNT"
+  mpseq_start S "$BIN" "$DATA" "$WORK/ro-restart.log" || exit 1
+  BASE="http://127.0.0.1:$S_PORT"
+  check "read-only: writable again, what was stored is there" \
+    equals "$(curl -s "$BASE/v1/grammars/$before" | jq -r '.id // empty')" "$before"
   read -r code id < <(upload grammars "$(grammar_body "afterro" 3)")
   check "read-only: writable again, an upload succeeds ($code)" test -n "$id"
   mpseq_stop "$S_PID"
   check "read-only: integrity after shutdown" equals "$(integrity "$DATA/mpseq.sqlite3")" ok
-
-  # --- Read-only from the start -----------------------------------------------------------------
-  mount -o remount,ro "$MNT"
-  "$BIN" serve --host 127.0.0.1 --port 0 --data-dir "$DATA" >"$WORK/ro-start.log" 2>&1 &
-  pid=$!
-  MPSEQ_STARTED_PIDS+=("$pid")
-  for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-  if kill -0 "$pid" 2>/dev/null; then
-    # Serving read-only is acceptable too, if reads work and writes say why they fail.
-    port=$(grep -m1 '"msg":"ready"' "$WORK/ro-start.log" | grep -o '"port":[0-9]*' | cut -d: -f2)
-    BASE="http://127.0.0.1:$port"
-    answer="$(problem_of "$(grammar_body "rostart" 3)")"
-    check "read-only at start: serves, and a write says why it fails: $answer" \
-      matches "$answer" '^(500|503|507) application/problem\+json'
-    mpseq_stop "$pid"
-  else
-    wait "$pid"; rc=$?
-    check "read-only at start: exits non-zero ($rc)" test "$rc" -ne 0
-    check "read-only at start: the log names the data directory" \
-      matches "$(cat "$WORK/ro-start.log")" 'read.?only|readonly|not writable|cannot'
-  fi
-  mount -o remount,rw "$MNT"
-  check "read-only at start: the store is intact" equals "$(integrity "$DATA/mpseq.sqlite3")" ok
 else
   echo "storage: cannot mount a tmpfs here (needs root with CAP_SYS_ADMIN): the full-disk case is skipped"
   if command -v setpriv >/dev/null && [ "$(id -u)" -eq 0 ]; then
     DATA="$WORK/rodata"
     mkdir -p "$DATA"
+    chmod a+x "$WORK"  # nobody may reach the directory, not write it
     "$BIN" serve --host 127.0.0.1 --port 0 --data-dir "$WORK/seed" >"$WORK/seed.log" 2>&1 &
     seed_pid=$!; MPSEQ_STARTED_PIDS+=("$seed_pid"); sleep 2; mpseq_stop "$seed_pid"
     cp -a "$WORK/seed/." "$DATA/" && chmod -R a+rX,a-w "$DATA"
-    setpriv --reuid=nobody --regid=nogroup --clear-groups "$BIN" serve --host 127.0.0.1 --port 0 \
-      --data-dir "$DATA" >"$WORK/ro-start.log" 2>&1 &
-    pid=$!; MPSEQ_STARTED_PIDS+=("$pid")
-    for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    if kill -0 "$pid" 2>/dev/null; then mpseq_stop "$pid"; rc=0; else wait "$pid"; rc=$?; fi
-    check "read-only (as nobody): a clear refusal to start ($rc)" \
-      matches "$rc $(cat "$WORK/ro-start.log")" '^[1-9].*(read.?only|readonly|not writable|cannot)'
+    start_readonly "read-only (as nobody)" "$DATA" "" setpriv --reuid=nobody --regid=nogroup --clear-groups
     chmod -R u+w "$DATA"
     check "read-only (as nobody): the store is intact" equals "$(integrity "$DATA/mpseq.sqlite3")" ok
   fi
