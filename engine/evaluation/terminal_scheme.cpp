@@ -91,7 +91,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
 
   // 4. The adapted endpoint is where the next primitive starts.
   run.step.terminal = symbol;
-  run.step.start = current->state(0.0).mean;
+  run.step.start = current->startpoint();
   run.step.end = current->endpoint();
   run.step.consumed = std::move(consumed);
   run.step.conditioned = current;

@@ -50,6 +50,8 @@ class Primitive {
   virtual Expected<std::shared_ptr<const Primitive>> condition(const Point& p, double phase) const = 0;
   // endpoint(a): the mean at phase 1.
   virtual Eigen::VectorXd endpoint() const = 0;
+  // The mean at phase 0, where the primitive starts (state(0).mean, without its covariance).
+  virtual Eigen::VectorXd startpoint() const { return state(0.0).mean; }
   virtual Trajectory trajectory(int samples) const = 0;
   // One movement drawn from the primitive at `samples` phases evenly spaced on [0, 1]
   // (samples x dims), reproducible from `seed` on any machine. Without observation noise: a

@@ -67,15 +67,17 @@ void ProMP::marginal_into(const std::vector<int>& given, const Eigen::VectorXd& 
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   for (Eigen::Index j = 0; j < m; ++j) {
     const int dj = given[static_cast<std::size_t>(j)];
-    g.mean[j] = phi.dot(mean_.segment(static_cast<Eigen::Index>(dj) * n, n));
-    for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
+    const Eigen::Index oj = static_cast<Eigen::Index>(dj) * n;
+    g.mean[j] = phi.dot(mean_.segment(oj, n));
+    // The variance by the kernel's formula (the same bits as a trajectory or the grid there).
+    g.cov(j, j) = quadratic_form(phi.data(), 1, cov_.block(oj, oj, n, n)) + noise_[dj];
+    for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
       const int dk = given[static_cast<std::size_t>(k)];
       work.noalias() = cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
       const double c = phi.dot(work);
       g.cov(j, k) = c;
       g.cov(k, j) = c;
     }
-    g.cov(j, j) += noise_[dj];
   }
 }
 
@@ -86,25 +88,18 @@ std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& opti
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   const bool diagonal_only = options.metric == Metric::per_dimension;
   Eigen::MatrixXd means(grid.rows(), m);
-  std::vector<Eigen::VectorXd> covs;  // pair (j, k <= j) at j (j + 1) / 2 + k
-  covs.reserve(static_cast<std::size_t>(m * (m + 1) / 2));
+  // Column j (j + 1) / 2 + k holds the (j, k <= j) covariance at every grid phase; only the
+  // variances (k == j) are filled when the metric reads nothing else.
+  Eigen::MatrixXd covs(grid.rows(), m * (m + 1) / 2);
   Eigen::MatrixXd product(diagonal_only ? 0 : grid.rows(), n);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index oj = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
     means.col(j).noalias() = grid * mean_.segment(oj, n);
-    for (Eigen::Index k = 0; k <= j; ++k) {
-      if (diagonal_only && k != j) {
-        covs.emplace_back();
-        continue;
-      }
+    quadratic_forms(grid, cov_.block(oj, oj, n, n), covs.col(j * (j + 1) / 2 + j));
+    for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
       const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
-      if (k == j) {
-        covs.emplace_back(grid.rows());
-        quadratic_forms(grid, cov_.block(oj, oj, n, n), covs.back());
-        continue;
-      }
       product.noalias() = grid * cov_.block(oj, ok, n, n);
-      covs.emplace_back(product.cwiseProduct(grid).rowwise().sum());
+      covs.col(j * (j + 1) / 2 + k) = product.cwiseProduct(grid).rowwise().sum();
     }
   }
   std::vector<Reach> out(static_cast<std::size_t>(grid.rows()));
@@ -113,7 +108,7 @@ std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& opti
     for (Eigen::Index j = 0; j < m; ++j) {
       g.mean[j] = means(i, j);
       for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
-        const double c = covs[static_cast<std::size_t>(j * (j + 1) / 2 + k)][i];
+        const double c = covs(i, j * (j + 1) / 2 + k);
         g.cov(j, k) = c;
         g.cov(k, j) = c;
       }
@@ -214,6 +209,14 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   mean.noalias() += b * residual;
   Eigen::MatrixXd cov = subtract_outer_product(cov_, b);
   return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), std::move(cov), noise_);
+}
+
+Eigen::VectorXd ProMP::startpoint() const {
+  const int n = basis_.n;
+  const Eigen::VectorXd phi = tables_->grid().row(0).transpose();  // phase 0, as state(0) reads it
+  Eigen::VectorXd start(dims_);
+  for (int i = 0; i < dims_; ++i) start[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n));
+  return start;
 }
 
 Eigen::VectorXd ProMP::endpoint() const {

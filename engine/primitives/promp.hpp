@@ -28,6 +28,7 @@ class ProMP final : public Primitive {
   Reach reach(const Point& p, std::optional<double> phase, const ReachOptions& options) const override;
   Expected<std::shared_ptr<const Primitive>> condition(const Point& p, double phase) const override;
   Eigen::VectorXd endpoint() const override;
+  Eigen::VectorXd startpoint() const override;
   Trajectory trajectory(int samples) const override;
   // Weights drawn from N(mean, cov) through a Cholesky factor, then Phi w at each phase.
   Eigen::MatrixXd sample(std::uint64_t seed, int samples) const override;

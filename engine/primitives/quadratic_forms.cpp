@@ -15,18 +15,7 @@ namespace {
 using Sigma = Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
 void rows_scalar(const Eigen::MatrixXd& phi, const Sigma& sigma, Eigen::Index r, Eigen::Ref<Eigen::VectorXd> out) {
-  const Eigen::Index rows = phi.rows(), n = phi.cols();
-  const double* p = phi.data();
-  for (; r < rows; ++r) {
-    double q = 0.0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double pk = p[k * rows + r];
-      double t = (0.5 * sigma(k, k)) * pk;
-      for (Eigen::Index l = k + 1; l < n; ++l) t = t + sigma(l, k) * p[l * rows + r];
-      q = q + 2.0 * (pk * t);
-    }
-    out[r] = q;
-  }
+  for (; r < phi.rows(); ++r) out[r] = quadratic_form(phi.data() + r, phi.rows(), sigma);
 }
 
 #if defined(__SSE2__)

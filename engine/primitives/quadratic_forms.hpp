@@ -14,4 +14,19 @@ namespace mpseq::primitives {
 void quadratic_forms(const Eigen::MatrixXd& phi, const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& sigma,
                      Eigen::Ref<Eigen::VectorXd> out, VectorPath path = widest_vector_path());
 
+// The same form for one vector phi (entries phi[k * stride]), in the same order: the scalar path
+// of quadratic_forms and a marginal at one phase agree to the bit with the tabulated ones.
+inline double quadratic_form(const double* phi, Eigen::Index stride,
+                             const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& sigma) {
+  const Eigen::Index n = sigma.rows();
+  double q = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double pk = phi[k * stride];
+    double t = (0.5 * sigma(k, k)) * pk;
+    for (Eigen::Index l = k + 1; l < n; ++l) t = t + sigma(l, k) * phi[l * stride];
+    q = q + 2.0 * (pk * t);
+  }
+  return q;
+}
+
 }  // namespace mpseq::primitives

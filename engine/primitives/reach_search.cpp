@@ -85,31 +85,69 @@ Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reac
     }
   }
   if (!std::isfinite(best_reach.distance)) return best_reach;
-  // Golden-section search inside the bracket around the best grid point.
+  // Brent's minimisation (golden sections with parabolic steps where the distance is smooth) in
+  // the bracket around the best grid point, started from that point: a smooth minimum takes a
+  // handful of evaluations, a kink (a dimension's mean crossing the point) falls back on golden
+  // sections. The result is never worse than the grid's best.
   const double step = 1.0 / (kPhaseGridPoints - 1);
   double lo = std::max(0.0, (best - 1) * step), hi = std::min(1.0, (best + 1) * step);
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-  Reach ra = at(a), rb = at(b);
-  for (int it = 0; it < 40 && hi - lo > kPhaseTolerance; ++it) {
-    if (ra.distance <= rb.distance) {
-      hi = b;
-      b = a;
-      rb = ra;
-      a = hi - g * (hi - lo);
-      ra = at(a);
+  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5) / 2
+  constexpr double tol = 0.25 * kPhaseTolerance;
+  double x = best_reach.phase, w = x, v = x;
+  double fx = best_reach.distance, fw = fx, fv = fx;
+  double d = 0.0, e = 0.0;
+  for (int it = 0; it < 60; ++it) {
+    const double xm = 0.5 * (lo + hi);
+    if (std::abs(x - xm) <= 2.0 * tol - 0.5 * (hi - lo)) break;
+    bool golden = true;
+    if (std::abs(e) > tol) {
+      // The parabola through (x, fx), (w, fw), (v, fv); accepted when its minimum lies inside the
+      // bracket and the step is less than half the step before last.
+      const double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      const double before_last = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * before_last) && p > q * (lo - x) && p < q * (hi - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - lo < 2.0 * tol || hi - u < 2.0 * tol) d = xm >= x ? tol : -tol;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= xm ? lo - x : hi - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol ? x + d : x + (d >= 0.0 ? tol : -tol);
+    Reach ru = at(u);
+    ru.phase = u;
+    const double fu = ru.distance;
+    if (fu < fx) {
+      (u >= x ? lo : hi) = x;
+      v = w;
+      fv = fw;
+      w = x;
+      fw = fx;
+      x = u;
+      fx = fu;
+      best_reach = ru;
     } else {
-      lo = a;
-      a = b;
-      ra = rb;
-      b = lo + g * (hi - lo);
-      rb = at(b);
+      (u < x ? lo : hi) = u;
+      if (fu <= fw || w == x) {
+        v = w;
+        fv = fw;
+        w = u;
+        fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u;
+        fv = fu;
+      }
     }
   }
-  const double z = 0.5 * (lo + hi);
-  Reach refined = at(z);
-  refined.phase = z;
-  if (refined.distance < best_reach.distance) return refined;
   return best_reach;
 }
 

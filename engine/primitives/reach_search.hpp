@@ -19,8 +19,9 @@ inline constexpr int kPhaseGridPoints = 101;
 Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
                     const ReachOptions& options);
 
-// The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then golden-section
-// refinement in the bracket around the best grid point. The returned Reach carries that phase.
+// The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then Brent's
+// refinement (golden sections and parabolic steps) to 1e-7 in the bracket around the best grid
+// point. The returned Reach carries that phase.
 Reach most_likely_phase(const std::function<Reach(double)>& at);
 // The same with the grid already evaluated: grid[i] is at(i / (kPhaseGridPoints - 1)), phase set.
 Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reach(double)>& at);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/primitives/promp.hpp"
+#include "engine/primitives/reach_search.hpp"
 #include "tests/primitives/fixtures.hpp"
 
 namespace mpseq::primitives {
@@ -94,6 +95,31 @@ TEST(ProMPReach, MostLikelyPhaseIsNoWorseThanAFineGrid) {
       const Reach r = promp->reach(p, i / 2000.0, options);
       EXPECT_GE(r.distance, best.distance - 1e-6) << "phase " << i / 2000.0;
     }
+  }
+}
+
+// The refinement after the grid: a smooth minimum is found to the phase tolerance in a few
+// evaluations (parabolic steps), a kink (|z - c|, a mean crossing the point) still to the
+// tolerance through golden sections, and a minimum at the end of [0, 1] stays there.
+TEST(ProMPReach, RefinementFindsSmoothAndKinkedMinimaToTheTolerance) {
+  struct Case {
+    double minimum;
+    bool kink;
+    int max_refinements;
+  };
+  for (const Case c : {Case{0.312345678, false, 12}, Case{0.6789012, true, 60}, Case{0.0, false, 60},
+                       Case{1.0, true, 60}}) {
+    int calls = 0;
+    auto at = [&](double z) {
+      ++calls;
+      Reach r;
+      r.distance = c.kink ? 1.0 + std::abs(z - c.minimum) : 1.0 + (z - c.minimum) * (z - c.minimum);
+      return r;
+    };
+    const Reach r = most_likely_phase(at);
+    EXPECT_NEAR(r.phase, c.minimum, 1e-7) << c.minimum;
+    EXPECT_DOUBLE_EQ(r.distance, at(r.phase).distance) << "the distance belongs to the phase";
+    EXPECT_LE(calls - 1 - kPhaseGridPoints, c.max_refinements) << c.minimum;
   }
 }
 

@@ -36,6 +36,17 @@ TEST(ProMPTables, TrajectoryMatchesTheMarginalAtEachPhase) {
   }
 }
 
+TEST(ProMPTables, StartpointAndEndpointAreTheMeanAtPhaseZeroAndOne) {
+  Random rng(40);
+  for (int n : {1, 4, 10}) {
+    const auto promp = random_promp(rng, 3, n, 1e-3);
+    const Eigen::VectorXd start = promp->startpoint(), end = promp->endpoint();
+    const Gaussian at0 = promp->state(0.0), at1 = promp->state(1.0);
+    EXPECT_EQ(0, std::memcmp(start.data(), at0.mean.data(), sizeof(double) * 3)) << n;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(end[i], at1.mean[i], 1e-12) << n;
+  }
+}
+
 TEST(ProMPTables, GridSearchAgreesWithReachAtTheFoundPhase) {
   Random rng(42);
   for (int n : {3, 10, 17}) {
