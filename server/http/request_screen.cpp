@@ -30,7 +30,18 @@ std::size_t declared_length(const HttpRequest& head) {
   return parse_length(*v).value_or(0);
 }
 
+// No route needs more (names are at most 128 bytes, ids 64). httplib 0.11.4 routes with
+// std::regex_match(".*"), whose libstdc++ executor recurses once per character, ~0.7 KiB of stack a
+// byte: an 8 KiB path (its URI limit) touched ~5 MiB of a connection thread's stack, and those pages
+// stay resident, so 64 threads held hundreds of MiB. The screen runs before routing.
+constexpr std::size_t kMaxPathBytes = 1024;
+
 std::optional<Rejection> screen_head(const HttpRequest& head, std::size_t max_body_bytes) {
+  if (head.path.size() > kMaxPathBytes)
+    return Rejection{414, "URI Too Long",
+                     "the path of " + std::to_string(head.path.size()) + " bytes exceeds the limit of " +
+                         std::to_string(kMaxPathBytes),
+                     "/path"};
   for (const auto& [name, value] : head.headers) {
     if (has_control(name) || has_control(value))
       return Rejection{400, "Bad Request", "header " + name + " contains control characters (CR, LF, …)",

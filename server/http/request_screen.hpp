@@ -9,6 +9,7 @@
 // - Content-Types the API does not take;
 // - CR, LF or other control characters in header values (0.11.4 percent-decodes some values, so
 //   "%0d%0a" turns into a line break that would split a header we echo);
+// - paths over 1 KiB (414): routing a path costs stack in proportion to its length (see the .cpp);
 // - client-sent REMOTE_ADDR / LOCAL_ADDR (and _PORT): 0.11.4 adds these as ordinary headers after
 //   the client's, so a handler reading the header would believe the client.
 #include <optional>
