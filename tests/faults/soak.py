@@ -10,8 +10,13 @@ REMOTE_ADDR, Content-Encoding, wrong Content-Type, invalid UTF-8, endless gramma
 long URLs and headers, raw garbage) over raw sockets on 127.0.0.1 only. Every answer must be a
 well-formed HTTP response with a status below 500 (valid requests: 2xx); a hostile request may also
 be answered by closing the connection. The server's RSS is sampled every second: the mean of the
-last quarter must stay within 10 % (or 16 MiB) of the second quarter's. Prints a summary and
-"soak: N passed, N failed"; exit status 1 on any failure. Stops by itself after --seconds.
+last quarter must stay within 10 % (or 16 MiB) of the second quarter's. The first quarter is the
+warm-up: each of the 64 connection threads and glibc's malloc arenas reach their working set in the
+first ~20 s (RSS 16 → ~70 MiB here), then RSS holds within a few MiB. 16 MiB is above that noise
+and below what a per-request leak or a per-thread high-water mark shows in 30 s: the long-path
+stack cost fixed in request_screen.cpp grew RSS by 22 MiB in a 30 s soak and 34 MiB over the
+quarters of a 120 s one. Prints RSS every 10 s, a summary and "soak: N passed, N failed"; exit
+status 1 on any failure. Stops by itself after --seconds.
 """
 import argparse
 import json
@@ -145,6 +150,7 @@ def build_cases(port):
         lambda r: request("POST", "/v1/tictactoe/move", b'{"board": "XXXXXXXXX", "seed": -1}'),
         lambda r: request("POST", "/v1/tictactoe/move", b'{"board": "' + b"X" * 100000 + b'"}'),
         lambda r: request("GET", "/v1/grammars/" + "a" * 4000),
+        lambda r: request("GET", "/v1/libraries/" + "b" * 8000),  # near httplib's 8 KiB URI limit
         lambda r: request("GET", "/healthz?" + "q" * 100000),
         lambda r: request("GET", "/healthz", extra=["X-Big: " + "b" * 70000]),
         lambda r: request("GET", "/../../etc/passwd"),
@@ -228,6 +234,7 @@ def main():
         status, _ = exchange(args.port, request("GET", "/healthz"))
         check("the server still answers /healthz", status == 200)
     rss = [s for s in samples if s]
+    print("soak: RSS MiB every 10 s: " + " ".join("%.0f" % (k / 1024) for k in rss[::10]))
     if len(rss) >= 8:
         q = len(rss) // 4
         second = sum(rss[q:2 * q]) / q
