@@ -1,5 +1,6 @@
 #include "server/config.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -16,7 +17,7 @@ void add_serve_options(CLI::App& c, ServerConfig& config) {
   c.add_option("--web-dir", config.web_dir, "static web UI directory")->envname("MPSEQ_WEB_DIR");
   c.add_option("--threads", config.threads, "evaluation threads (default: cores)")
       ->envname("MPSEQ_THREADS")->check(CLI::Range(0, 1024));
-  c.add_option("--queue", config.queue, "evaluations that may wait (default: 4 x threads)")
+  c.add_option("--queue", config.queue, "evaluations that may wait (default: the larger of 4 x threads and half the connection threads)")
       ->envname("MPSEQ_QUEUE")->check(CLI::Range(0, 100000));
   c.add_option("--http-threads", config.http_threads, "connection threads")
       ->envname("MPSEQ_HTTP_THREADS")->check(CLI::Range(1, 4096));
@@ -62,7 +63,10 @@ Expected<void> finalize(ServerConfig& config) {
     if (static_cast<unsigned char>(ch) <= 0x20 || ch == 0x7f)
       return Error::invalid("the API token must be printable ASCII without spaces");
   if (config.threads == 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (config.queue == 0) config.queue = 4 * config.threads;
+  // Every waiting evaluation holds a connection thread, so a queue much shorter than the connection
+  // threads turns a burst they could carry into 503s (32 keep-alive clients against 2 + 8 slots did);
+  // half of them still sheds load with 503 + Retry-After before every connection thread is stuck.
+  if (config.queue == 0) config.queue = std::max(4 * config.threads, config.http_threads / 2);
   if (config.web_dir.empty()) {
 #ifdef MPSEQ_WEB_DIR
     config.web_dir = MPSEQ_WEB_DIR;

@@ -16,7 +16,8 @@
 // - 64 connection threads (--http-threads): 0.11.4 runs one blocking thread per connection and
 //   queues further keep-alive connections without bound; with 8 threads and 32 connections p99
 //   was 650 ms, with 64 it was 1-50 ms. These threads only do I/O and JSON; CPU-heavy work goes to
-//   the evaluation pool (--threads, default the core count, queue 4 x threads, then 503), so 64
+//   the evaluation pool (--threads, default the core count; --queue, default the larger of 4 x threads and half the
+//   connection threads, then 503), so 64
 //   costs stack address space, not CPU.
 // - keep-alive 5 s idle and 1000 requests per connection: an idle client holds a thread at most
 //   5 s, and no connection keeps one forever; 1000 keeps the handshake cost negligible.
