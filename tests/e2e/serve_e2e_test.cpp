@@ -420,6 +420,9 @@ TEST_F(ServeTest, HardeningRulesStopTheirAttacks) {
       {"body over the limit",
        "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 999999999\r\n\r\nS", "413"},
       {"body on GET", "GET /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello", "400"},
+      // Refused before routing: httplib's regex router recursed once per byte of the path, leaving
+      // megabytes of resident stack in every connection thread that saw one.
+      {"path over 1 KiB", "GET /v1/grammars/" + std::string(2000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n", "414"},
   };
   for (const auto& a : attacks) {
     const auto response = raw_exchange(port, a.request);
@@ -456,6 +459,23 @@ TEST_F(ServeTest, MethodsAndUnknownRoutes) {
   expect_problem(c.Get("/v1/nothing"), 404);
   auto raw = raw_exchange(server_->port(), "BREW /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(status_line(raw).substr(9, 1), "4") << raw;
+}
+
+// A store that cannot be opened (its directory would be under a regular file) ends the start with
+// exit status 1 and the cause, promptly: it fails after the port is bound, where a stop() that
+// httplib's not-yet-running accept loop ignored used to leave the process hanging.
+TEST(ServeStartTest, AnUnusableDataDirectoryEndsTheStartWithItsCause) {
+  const std::string dir = make_temp_dir("mpseq-e2e-baddir");
+  std::ofstream(dir + "/file") << "not a directory";
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const auto start = std::chrono::steady_clock::now();
+    ServerProcess server(dir + "/file/data");
+    EXPECT_FALSE(server.wait_ready(std::chrono::milliseconds(10000)));
+    EXPECT_EQ(server.terminate(std::chrono::milliseconds(3000)), 1) << server.log();
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(8)) << "the start hung";
+    EXPECT_NE(server.log().find("cannot create the data directory"), std::string::npos) << server.log();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
