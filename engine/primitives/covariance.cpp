@@ -50,7 +50,8 @@ namespace {
 
 // cov(a, c) - sum_k b(a, k) b(c, k), the sum taken in the order k = 0, 1, ... as the SSE2 tiles do,
 // so every entry has the same bits whichever path computed it.
-inline double downdated(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen::Index a, Eigen::Index c) {
+inline double downdated(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen::Index a,
+                        Eigen::Index c) {
   double acc = 0.0;
   for (Eigen::Index k = 0; k < b.cols(); ++k) acc += b(a, k) * b(c, k);
   return cov(a, c) - acc;
@@ -79,9 +80,11 @@ Eigen::Index downdate_sse2(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
   for (; j + 4 <= size; j += 4) {
     for (Eigen::Index k = 0; k < d; ++k)
       for (int c = 0; c < 4; ++c)
-        panel[static_cast<std::size_t>(8 * k + 2 * c)] = panel[static_cast<std::size_t>(8 * k + 2 * c + 1)] = b(j + c, k);
+        panel[static_cast<std::size_t>(8 * k + 2 * c)] = panel[static_cast<std::size_t>(8 * k + 2 * c + 1)] =
+            b(j + c, k);
     for (Eigen::Index c = 0; c < 4; ++c)
-      for (Eigen::Index a = j + c; a < j + 4; ++a) o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
+      for (Eigen::Index a = j + c; a < j + 4; ++a)
+        o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
     Eigen::Index i = j + 4;
     for (; i + 4 <= size; i += 4) {
       __m128d a00 = _mm_setzero_pd(), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00, a30 = a00,
@@ -102,10 +105,11 @@ Eigen::Index downdate_sse2(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
         a31 = _mm_add_pd(a31, _mm_mul_pd(hi, b3));
       }
       const double* ci = cd + j * size + i;
-      __m128d v[4][2] = {{_mm_sub_pd(_mm_loadu_pd(ci), a00), _mm_sub_pd(_mm_loadu_pd(ci + 2), a01)},
-                         {_mm_sub_pd(_mm_loadu_pd(ci + size), a10), _mm_sub_pd(_mm_loadu_pd(ci + size + 2), a11)},
-                         {_mm_sub_pd(_mm_loadu_pd(ci + 2 * size), a20), _mm_sub_pd(_mm_loadu_pd(ci + 2 * size + 2), a21)},
-                         {_mm_sub_pd(_mm_loadu_pd(ci + 3 * size), a30), _mm_sub_pd(_mm_loadu_pd(ci + 3 * size + 2), a31)}};
+      __m128d v[4][2] = {
+          {_mm_sub_pd(_mm_loadu_pd(ci), a00), _mm_sub_pd(_mm_loadu_pd(ci + 2), a01)},
+          {_mm_sub_pd(_mm_loadu_pd(ci + size), a10), _mm_sub_pd(_mm_loadu_pd(ci + size + 2), a11)},
+          {_mm_sub_pd(_mm_loadu_pd(ci + 2 * size), a20), _mm_sub_pd(_mm_loadu_pd(ci + 2 * size + 2), a21)},
+          {_mm_sub_pd(_mm_loadu_pd(ci + 3 * size), a30), _mm_sub_pd(_mm_loadu_pd(ci + 3 * size + 2), a31)}};
       double* oi = o + j * size + i;  // v[c]: rows i..i+3 of column j + c
       for (int c = 0; c < 4; ++c) {
         _mm_storeu_pd(oi + c * size, v[c][0]);
@@ -122,7 +126,8 @@ Eigen::Index downdate_sse2(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
       }
     }
     for (; i < size; ++i)
-      for (Eigen::Index c = 0; c < 4; ++c) o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
+      for (Eigen::Index c = 0; c < 4; ++c)
+        o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
   }
   return j;
 }
@@ -152,7 +157,8 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
   Eigen::Index j = 0;
   for (; j + 4 <= size; j += 4) {
     for (Eigen::Index c = 0; c < 4; ++c)
-      for (Eigen::Index a = j + c; a < j + 4; ++a) o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
+      for (Eigen::Index a = j + c; a < j + 4; ++a)
+        o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
     Eigen::Index i = j + 4;
     for (; i + 8 <= size; i += 8) {
       __m256d a0l = _mm256_setzero_pd(), a0h = a0l, a1l = a0l, a1h = a0l, a2l = a0l, a2h = a0l, a3l = a0l,
@@ -173,7 +179,8 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
         a3h = _mm256_add_pd(a3h, _mm256_mul_pd(hi, c3));
       }
       const double* ci = cd + j * size + i;
-      const __m256d v0l = _mm256_sub_pd(_mm256_loadu_pd(ci), a0l), v0h = _mm256_sub_pd(_mm256_loadu_pd(ci + 4), a0h);
+      const __m256d v0l = _mm256_sub_pd(_mm256_loadu_pd(ci), a0l),
+                    v0h = _mm256_sub_pd(_mm256_loadu_pd(ci + 4), a0h);
       const __m256d v1l = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1l),
                     v1h = _mm256_sub_pd(_mm256_loadu_pd(ci + size + 4), a1h);
       const __m256d v2l = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2l),
@@ -204,7 +211,8 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
         a3 = _mm256_add_pd(a3, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 3)));
       }
       const double* ci = cd + j * size + i;
-      const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(ci), a0), v1 = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1),
+      const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(ci), a0),
+                    v1 = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1),
                     v2 = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2),
                     v3 = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size), a3);
       double* oi = o + j * size + i;
@@ -215,7 +223,8 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
       store_mirror(o, size, i, j, v0, v1, v2, v3);
     }
     for (; i < size; ++i)
-      for (Eigen::Index c = 0; c < 4; ++c) o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
+      for (Eigen::Index c = 0; c < 4; ++c)
+        o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
   }
   return j;
 }
@@ -223,7 +232,8 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
 
 }  // namespace
 
-Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, VectorPath path) {
+Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
+                                       VectorPath path) {
   const Eigen::Index size = cov.rows();
   Eigen::MatrixXd out(size, size);
   double* o = out.data();

@@ -14,7 +14,8 @@ namespace {
 
 using Sigma = Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
-void rows_scalar(const Eigen::MatrixXd& phi, const Sigma& sigma, Eigen::Index r, Eigen::Ref<Eigen::VectorXd> out) {
+void rows_scalar(const Eigen::MatrixXd& phi, const Sigma& sigma, Eigen::Index r,
+                 Eigen::Ref<Eigen::VectorXd> out) {
   for (; r < phi.rows(); ++r) out[r] = quadratic_form(phi.data() + r, phi.rows(), sigma);
 }
 
@@ -30,8 +31,10 @@ Eigen::Index rows_sse2(const Eigen::MatrixXd& phi, const Sigma& sigma, Eigen::Re
     for (Eigen::Index k = 0; k < n; ++k) {
       const double* pk = p + k * rows + r;
       const __m128d half = _mm_set1_pd(0.5 * sigma(k, k)), two = _mm_set1_pd(2.0);
-      const __m128d p0 = _mm_loadu_pd(pk), p1 = _mm_loadu_pd(pk + 2), p2 = _mm_loadu_pd(pk + 4), p3 = _mm_loadu_pd(pk + 6);
-      __m128d t0 = _mm_mul_pd(half, p0), t1 = _mm_mul_pd(half, p1), t2 = _mm_mul_pd(half, p2), t3 = _mm_mul_pd(half, p3);
+      const __m128d p0 = _mm_loadu_pd(pk), p1 = _mm_loadu_pd(pk + 2), p2 = _mm_loadu_pd(pk + 4),
+                    p3 = _mm_loadu_pd(pk + 6);
+      __m128d t0 = _mm_mul_pd(half, p0), t1 = _mm_mul_pd(half, p1), t2 = _mm_mul_pd(half, p2),
+              t3 = _mm_mul_pd(half, p3);
       for (Eigen::Index l = k + 1; l < n; ++l) {
         const double* pl = p + l * rows + r;
         const __m128d s = _mm_set1_pd(sigma(l, k));

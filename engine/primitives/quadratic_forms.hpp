@@ -11,7 +11,8 @@ namespace mpseq::primitives {
 // out[r] = phi_r^T sigma phi_r for every row phi_r of `phi` (rows x n, column-major) and a symmetric
 // n x n `sigma` (lower triangle read). Per row q = sum_k 2 phi_k (sigma_kk phi_k / 2 + sum_{l>k}
 // sigma_lk phi_l), in that order on every path, so every path gives the same bits.
-void quadratic_forms(const Eigen::MatrixXd& phi, const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& sigma,
+void quadratic_forms(const Eigen::MatrixXd& phi,
+                     const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& sigma,
                      Eigen::Ref<Eigen::VectorXd> out, VectorPath path = widest_vector_path());
 
 // The same form for one vector phi (entries phi[k * stride]), in the same order: the scalar path
