@@ -4,6 +4,7 @@
 
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/grammar/attribute_program.hpp"
@@ -16,8 +17,9 @@ namespace {
 
 using nlohmann::json;
 
+// Parse and sample answers carry derivation trees as deep as the sentence is long.
 std::string dump(const json& j) {
-  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+  return json_text(j);
 }
 
 json log_or_null(double log_p) {
@@ -149,7 +151,8 @@ Response handle_parse(const grammar::Grammar& grammar, const Request& request) {
     // User attributes (docs/attributes.md): the most probable context-free parse, checked against
     // the conditions, its tree with the values.
     grammar::AttributeProgram::Verdict conditions;
-    if (const auto* program = grammar.attributes()) conditions = program->evaluate(grammar, result->best->tree);
+    if (const auto* program = grammar.attributes())
+      conditions = program->evaluate(grammar, result->best->tree);
     out["best"] = {{"probability", result->best->probability},
                    {"log_probability", result->best->log_probability},
                    {"tree", derivation_to_json(grammar, result->best->tree)}};

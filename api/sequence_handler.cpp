@@ -1,13 +1,15 @@
 #include "api/sequence_handler.hpp"
 
 #include "api/json_body.hpp"
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_json.hpp"
 #include "engine/evaluation/evaluate.hpp"
 
 namespace mpseq::api {
 
-SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id) {
+SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context,
+                               const std::string& request_id) {
   SequenceAnswer answer;
   auto job = sequence_job_from_json(body, context);
   if (!job) {
@@ -31,7 +33,7 @@ Response handle_sequence(const Request& request, const Context& context) {
   if (!body) return problem(body.error(), request.request_id);
   auto answer = answer_sequence(*body, context, request.request_id);
   if (!answer.ok) return answer.problem;
-  auto response = json_response(200, answer.result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  auto response = json_response(200, json_text(answer.result));
   response.outcome = std::move(answer.outcome);
   return response;
 }

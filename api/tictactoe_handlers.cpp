@@ -10,6 +10,7 @@
 
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_handler.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
@@ -193,7 +194,7 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
               {"outcome", ttt::to_string(chosen->after.outcome())},
               {"stones", left},
               {"sequence", std::move(sequence.result)}};
-  auto response = json_response(200, out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  auto response = json_response(200, json_text(out));
   response.outcome = std::move(sequence.outcome);
   return response;
 }

@@ -1,6 +1,7 @@
 // The JSON form: exact round trips with the text notation, located errors (JSON pointers),
 // loading by content, and derivation trees as JSON.
 #include "api/grammar_json.hpp"
+#include "api/json_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +12,8 @@
 namespace mpseq::api {
 namespace {
 
-using nlohmann::json;
 using grammar::GrammarSpec;
+using nlohmann::json;
 
 const json kApiExample = json::parse(R"({"name": "tictactoe", "start": ["START"],
  "rules": [{"lhs": "START", "rhs": ["MOVE"], "p": 1.0},
@@ -81,9 +82,10 @@ TEST(GrammarJson, EveryStructuralProblemAtItsPointer) {
   ASSERT_FALSE(spec.has_value());
   std::vector<std::string> where;
   for (const auto& p : spec.error().problems) where.push_back(p.where);
-  EXPECT_EQ(where, (std::vector<std::string>{"/extra", "/name", "/rules/0/rhs", "/rules/1/rhs/1", "/rules/1/p",
-                                             "/rules/2", "/rules/3/prob", "/start", "/terminals/bad name",
-                                             "/terminals/x/keywords", "/terminals/y/primitive"}));
+  EXPECT_EQ(where,
+            (std::vector<std::string>{"/extra", "/name", "/rules/0/rhs", "/rules/1/rhs/1", "/rules/1/p",
+                                      "/rules/2", "/rules/3/prob", "/start", "/terminals/bad name",
+                                      "/terminals/x/keywords", "/terminals/y/primitive"}));
   EXPECT_FALSE(grammar_spec_from_json(json::array()).has_value());
   EXPECT_EQ(grammar_spec_from_json(json::object()).error().problems.front().where, "/rules");
 }
@@ -142,7 +144,8 @@ TEST(GrammarJson, BadDocumentsAreLocatedErrorsNotCrashes) {
 }
 
 TEST(GrammarJson, DerivationTreeShape) {
-  auto g = load_grammar(std::string(grammar::testing::kPaperGrammar4) + "@terminal pick_far keywords=stone\n");
+  auto g =
+      load_grammar(std::string(grammar::testing::kPaperGrammar4) + "@terminal pick_far keywords=stone\n");
   ASSERT_TRUE(g.has_value());
   const auto& grammar = **g;
   auto w = grammar::testing::symbols(grammar, {"pick_far", "close", "place_left", "open", "home"});
@@ -158,7 +161,10 @@ TEST(GrammarJson, DerivationTreeShape) {
   EXPECT_EQ(move["rule"], 2);
   EXPECT_EQ(move["p"], 0.6);
   const json& pick = move["children"][0];
-  EXPECT_EQ(pick, json::parse(R"({"symbol": "pick_far", "kind": "terminal", "primitive": "pick_far", "keywords": ["stone"]})"));
+  EXPECT_EQ(
+      pick,
+      json::parse(
+          R"({"symbol": "pick_far", "kind": "terminal", "primitive": "pick_far", "keywords": ["stone"]})"));
   EXPECT_EQ(move["children"][1]["children"][1]["symbol"], "home");
 }
 
@@ -170,7 +176,7 @@ TEST(GrammarJson, DeepTreesSerialiseWithoutRecursion) {
   auto r = grammar::parse(**g, w);
   ASSERT_TRUE(r && r->best);
   const json tree = derivation_to_json(**g, r->best->tree);
-  const std::string text = tree.dump();
+  const std::string text = json_text(tree);  // dump() recurses per level: 20 000 frames
   EXPECT_GT(text.size(), 10000u * 40);
   EXPECT_EQ(r->best->tree.depth(), grammar::kMaxSequenceLength + 1);
 }
