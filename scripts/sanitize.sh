@@ -20,9 +20,10 @@ export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_BASEDIR="$ROOT" CC
 # detect_leaks: a leak is a failure. UBSan: print the stack, stop at the first report.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# second_deadlock_stack: both stacks of a lock-order inversion. TSan needs ASLR off on kernels with
+# second_deadlock_stack: both stacks of a lock-order inversion; tests/tsan.supp says why its one
+# suppression is not a race. TSan needs ASLR off on kernels with
 # high mmap entropy; setarch -R costs nothing where it is not needed.
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/tests/tsan.supp"
 
 status=0
 run_asan() {
