@@ -106,6 +106,8 @@ Expected<void> check_robot_turn(const Board& board) {
 
 namespace {
 
+constexpr int kBoards = 19683;  // 3^9
+
 // Backward induction over the game tree with a memo of all 3^9 boards. Scores are from the mover's
 // view: a win in fewer plies scores higher (10 - plies), a loss later scores higher, a draw is 0.
 class Solver {
@@ -121,42 +123,68 @@ class Solver {
       result = 0;
     } else {
       result = -1000;
-      for (int f : b.empty_fields()) result = std::max(result, -score(b.with(f, mover), other));
+      for (int f = 0; f < 9; ++f)
+        if (b.at(f) == Cell::empty) result = std::max(result, -score(b.with(f, mover), other));
     }
     known_[key] = true;
-    memo_[key] = result;
+    memo_[key] = static_cast<signed char>(result);
     return result;
   }
 
- private:
   static int index(const Board& b) {
     int k = 0;
     for (int i = 0; i < 9; ++i) k = k * 3 + (b.at(i) == Cell::empty ? 0 : b.at(i) == Cell::person ? 1 : 2);
     return k;
   }
+
+  std::vector<signed char> take_memo() { return std::move(memo_); }
+
+ private:
   // On the heap: handlers run on server threads whose stacks we do not choose.
-  std::vector<int> memo_ = std::vector<int>(19683, 0);
-  std::vector<bool> known_ = std::vector<bool>(19683, false);
+  std::vector<signed char> memo_ = std::vector<signed char>(kBoards, 0);
+  std::vector<bool> known_ = std::vector<bool>(kBoards, false);
 };
 
 Cell mover_of(const Board& b) {
   return b.count(Cell::person) == b.count(Cell::robot) ? Cell::person : Cell::robot;
 }
 
+Board board_at(int index) {
+  Board b;
+  for (int i = 8; i >= 0; --i, index /= 3)
+    if (index % 3 != 0) b = b.with(i, index % 3 == 1 ? Cell::person : Cell::robot);
+  return b;
+}
+
+// The score of every board with a legal stone count, solved once per process (a request used to
+// solve its own subtree: 17 % of a move's server time). Scores fit in a signed char (|s| <= 10).
+const std::vector<signed char>& score_table() {
+  static const std::vector<signed char> table = [] {
+    Solver solver;
+    for (int k = 0; k < kBoards; ++k) {
+      const Board b = board_at(k);
+      const int xs = b.count(Cell::person), os = b.count(Cell::robot);
+      if (xs == os || xs == os + 1) solver.score(b, mover_of(b));
+    }
+    return solver.take_memo();
+  }();
+  return table;
+}
+
+int score(const Board& b) { return score_table()[Solver::index(b)]; }
+
 }  // namespace
 
 int value_for_mover(const Board& board) {
-  Solver solver;
-  const int s = solver.score(board, mover_of(board));
+  const int s = score(board);
   return s > 0 ? 1 : s < 0 ? -1 : 0;
 }
 
 std::vector<int> best_robot_fields(const Board& board) {
-  Solver solver;
   int best = -1000;
   std::vector<int> fields;
   for (int f : board.empty_fields()) {
-    const int s = -solver.score(board.with(f, Cell::robot), Cell::person);
+    const int s = -score(board.with(f, Cell::robot));
     if (s > best) {
       best = s;
       fields.clear();
