@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "engine/primitives/column_combination.hpp"
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/quadratic_forms.hpp"
 #include "engine/primitives/reach_search.hpp"
@@ -173,19 +174,22 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   Eigen::VectorXd residual(m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    sigma_psi_t.col(j).noalias() = cov_.middleCols(offset, n) * phi;
+    combine_columns(cov_, offset, phi, sigma_psi_t.col(j));
     residual[j] = p.values[j] - phi.dot(mean_.segment(offset, n));
   }
-  // S = Sigma* + Psi Sigma Psi^T (m x m).
+  // S = Sigma* + Psi Sigma Psi^T (m x m), symmetrised; the loops are small enough to write out.
   Eigen::MatrixXd s(m, m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    s.row(j).noalias() = phi.transpose() * sigma_psi_t.middleRows(offset, n);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      double acc = 0.0;
+      for (Eigen::Index c = 0; c < n; ++c) acc += phi[c] * sigma_psi_t(offset + c, k);
+      s(j, k) = acc;
+    }
   }
   s = 0.5 * (s + s.transpose()).eval();
   for (Eigen::Index j = 0; j < m; ++j)
     s(j, j) += p.noise ? *p.noise : noise_[p.dims[static_cast<std::size_t>(j)]];
-
   // Cholesky of S; a noiseless point on a degenerate direction makes S singular, and then a
   // jitter relative to S's scale stands in for the missing noise.
   Eigen::LLT<Eigen::MatrixXd> llt(s);
@@ -202,11 +206,17 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
     return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
 
   // With S = L L^T and B = Sigma Psi^T L^-T (N x m): K (y - Psi mu) = B L^-1 r and K Psi Sigma = B B^T.
+  // B = Sigma Psi^T L^-T column by column (forward substitution over m <= dims columns): plain
+  // column operations, so the rounding does not depend on how a library blocks a triangular solve.
   Eigen::MatrixXd& b = sigma_psi_t;
-  llt.matrixU().solveInPlace<Eigen::OnTheRight>(b);
+  const Eigen::MatrixXd l = llt.matrixL();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    for (Eigen::Index k = 0; k < j; ++k) b.col(j) -= l(j, k) * b.col(k);
+    b.col(j) /= l(j, j);
+  }
   llt.matrixL().solveInPlace(residual);
   Eigen::VectorXd mean = mean_;
-  mean.noalias() += b * residual;
+  for (Eigen::Index j = 0; j < m; ++j) mean += residual[j] * b.col(j);
   Eigen::MatrixXd cov = subtract_outer_product(cov_, b);
   return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), std::move(cov), noise_);
 }

@@ -8,6 +8,7 @@
 
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/promp.hpp"
+#include "engine/primitives/column_combination.hpp"
 #include "engine/primitives/quadratic_forms.hpp"
 #include "engine/primitives/vector_path.hpp"
 #include "tests/primitives/fixtures.hpp"
@@ -125,6 +126,29 @@ TEST(VectorPaths, QuadraticFormsGiveTheScalarBitsOnEveryPath) {
         quadratic_forms(phi, sigma, got, path);
         EXPECT_EQ(0, std::memcmp(got.data(), scalar.data(), sizeof(double) * static_cast<std::size_t>(rows)))
             << to_string(path) << " " << n << " " << rows;
+      }
+    }
+  }
+}
+
+TEST(VectorPaths, ColumnCombinationGivesTheScalarBitsOnEveryPath) {
+  Random rng(46);
+  for (int rows : {1, 3, 4, 5, 8, 15, 16, 17, 20, 33, 140}) {
+    for (int n : {1, 2, 10, 20}) {
+      Eigen::MatrixXd a(rows, n + 3);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = rng.normal();
+      Eigen::VectorXd w(n);
+      for (Eigen::Index i = 0; i < n; ++i) w[i] = std::abs(rng.normal());
+      Eigen::VectorXd scalar(rows), got(rows);
+      combine_columns(a, 2, w, scalar, VectorPath::scalar);
+      const Eigen::VectorXd product = a.middleCols(2, n) * w;  // and the scalar path is the product
+      EXPECT_LT((scalar - product).cwiseAbs().maxCoeff(), 1e-12 * (1 + product.cwiseAbs().maxCoeff()))
+          << rows << " " << n;
+      for (VectorPath path : available_paths()) {
+        got.setConstant(std::nan(""));
+        combine_columns(a, 2, w, got, path);
+        EXPECT_EQ(0, std::memcmp(got.data(), scalar.data(), sizeof(double) * static_cast<std::size_t>(rows)))
+            << to_string(path) << " " << rows << " " << n;
       }
     }
   }
