@@ -1,5 +1,7 @@
 #include "api/problem.hpp"
 
+#include <utility>
+
 #include <nlohmann/json.hpp>
 
 namespace mpseq::api {
@@ -49,10 +51,10 @@ Response problem(const Error& error, const std::string& request_id) {
   return problem(status, title_for(status), error.message, error.problems, request_id);
 }
 
-Response json_response(int status, const std::string& body) {
+Response json_response(int status, std::string body) {
   Response r;
   r.status = status;
-  r.body = body;
+  r.body = std::move(body);
   return r;
 }
 

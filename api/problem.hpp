@@ -17,6 +17,6 @@ int status_for(const Error& error);
 Response problem(const Error& error, const std::string& request_id = {});
 
 // A JSON response with the given status.
-Response json_response(int status, const std::string& body);
+Response json_response(int status, std::string body);
 
 }  // namespace mpseq::api

@@ -1,9 +1,9 @@
 #include "api/sequence_handler.hpp"
 
 #include "api/json_body.hpp"
-#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_json.hpp"
+#include "api/sequence_result_text.hpp"
 #include "engine/evaluation/evaluate.hpp"
 
 namespace mpseq::api {
@@ -24,7 +24,7 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
   }
   answer.ok = true;
   answer.outcome = evaluation::to_string(result->status);
-  answer.result = sequence_result_to_json(*result, *job);
+  answer.result = sequence_result_text(*result, *job);
   return answer;
 }
 
@@ -33,7 +33,7 @@ Response handle_sequence(const Request& request, const Context& context) {
   if (!body) return problem(body.error(), request.request_id);
   auto answer = answer_sequence(*body, context, request.request_id);
   if (!answer.ok) return answer.problem;
-  auto response = json_response(200, json_text(answer.result));
+  auto response = json_response(200, std::move(answer.result));
   response.outcome = std::move(answer.outcome);
   return response;
 }

@@ -10,11 +10,11 @@ namespace mpseq::api {
 
 Response handle_sequence(const Request& request, const Context& context);
 
-// The same for a caller that holds the request as JSON and wants the answer as JSON (the
-// tic-tac-toe move embeds it): no text round trip. `ok` false: `problem` is the 4xx answer.
+// The same for a caller that holds the request as JSON and embeds the answer in its own (the
+// tic-tac-toe move): no text round trip of the request. `ok` false: `problem` is the 4xx answer.
 struct SequenceAnswer {
   bool ok = false;
-  nlohmann::json result;
+  std::string result;  // JSON text (api/sequence_result_text.hpp)
   std::string outcome;
   Response problem;
 };

@@ -12,7 +12,6 @@
 #include "api/library_json.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/evaluation/evaluate.hpp"
-#include "engine/grammar/attribute_program.hpp"
 
 namespace mpseq::api {
 
@@ -220,136 +219,6 @@ void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, R
   }
 }
 
-json partial_point_to_json(const primitives::Point& p, const std::vector<std::string>& dims) {
-  json out = json::object();
-  for (std::size_t i = 0; i < p.dims.size(); ++i) {
-    const auto d = static_cast<std::size_t>(p.dims[i]);
-    if (d < dims.size()) out[dims[d]] = p.values[static_cast<Eigen::Index>(i)];
-  }
-  return out;
-}
-
-json attributes_to_json(const evaluation::AttributeSummary& s, const SequenceJob& job) {
-  json targets = json::object();
-  for (std::size_t i = 0; i < s.targets_left.size(); ++i)
-    targets[job.request.targets[i].key] = s.targets_left[i];
-  return {{"transition", partial_point_to_json(s.transition, job.library->dims)},
-          {"viapoints", s.viapoints_left},
-          {"targets", std::move(targets)}};
-}
-
-json consumed_to_json(const evaluation::Consumed& c, const std::vector<std::string>& dims) {
-  json out = {{"kind", c.kind == evaluation::Consumed::Kind::target ? "target" : "viapoint"},
-              {"index", c.index},
-              {"point", partial_point_to_json(c.point, dims)},
-              {"phase", c.phase},
-              {"distance", c.distance}};
-  if (c.kind == evaluation::Consumed::Kind::target) out["keyword"] = c.keyword;
-  if (!c.label.empty()) out["label"] = c.label;
-  return out;
-}
-
-json step_to_json(const evaluation::Step& step, const SequenceJob& job) {
-  const auto& dims = job.library->dims;
-  json consumed = json::array();
-  for (const auto& c : step.consumed) consumed.push_back(consumed_to_json(c, dims));
-  json out = {{"terminal", job.grammar->symbol_name(step.terminal)},
-              {"primitive", step.primitive},
-              {"start", point_to_json(step.start, dims)},
-              {"end", point_to_json(step.end, dims)},
-              {"consumed", std::move(consumed)}};
-  if (!step.trajectory.phase.empty()) out["trajectory"] = trajectory_to_json(step.trajectory, dims);
-  return out;
-}
-
-// Nested nodes built bottom-up without recursion: children come after their parent in the flat tree.
-json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& steps, const SequenceJob& job) {
-  const auto& g = *job.grammar;
-  std::vector<json> nodes(seq.tree.size());
-  for (std::size_t i = seq.tree.size(); i-- > 0;) {
-    const auto& n = seq.tree[i];
-    json node = {
-        {"symbol", g.symbol_name(n.symbol)},
-        {"kind", n.terminal ? "terminal" : "nonterminal"},
-        {"p", n.p},
-        {"attributes", {{"in", attributes_to_json(n.in, job)}, {"out", attributes_to_json(n.out, job)}}}};
-    if (n.rule) {
-      node["rule"] = *n.rule;
-      node["alternative"] = g.rule(*n.rule).alternative;
-    }
-    // User attributes (docs/attributes.md): their values when the node was done.
-    if (const auto* program = g.attributes(); program && !n.values.empty()) {
-      json values = json::object();
-      const auto declared = program->attributes_of(n.symbol);
-      for (std::size_t k = 0; k < declared.size() && k < n.values.size(); ++k) {
-        const auto& v = n.values[k];
-        values[declared[k].name] = v.type == grammar::ValueType::integer ? json(v.i)
-                                   : v.type == grammar::ValueType::real  ? json(v.r)
-                                                                         : json(v.b);
-      }
-      node["attributes"]["values"] = std::move(values);
-    }
-    if (n.terminal && n.step >= 0) {
-      const auto& step = steps[static_cast<std::size_t>(n.step)];
-      node["step"] = n.step;
-      node["primitive"] = step["primitive"];
-      node["keywords"] = g.terminal(n.symbol).keywords;
-      node["consumed"] = step["consumed"];
-      node["start"] = step["start"];
-      node["end"] = step["end"];
-    }
-    json children = json::array();
-    for (auto c : n.children) children.push_back(std::move(nodes[c]));
-    node["children"] = std::move(children);
-    nodes[i] = std::move(node);
-  }
-  return nodes.empty() ? json(nullptr) : std::move(nodes[0]);
-}
-
-const char* assertion_name(evaluation::Failure::Assertion a) {
-  using A = evaluation::Failure::Assertion;
-  switch (a) {
-    case A::reachable_target:
-      return "reachable_target";
-    case A::target_present:
-      return "target_present";
-    case A::condition:
-      return "condition";
-    case A::reachable_transition:
-      return "reachable_transition";
-    case A::viapoints_empty:
-      return "viapoints_empty";
-    case A::max_depth:
-      return "max_depth";
-    case A::attribute_condition:
-      return "attribute_condition";
-  }
-  return "unknown";
-}
-
-json failure_to_json(const evaluation::Failure& f, const SequenceJob& job) {
-  json out = {{"assert", assertion_name(f.assertion)},
-              {"message", f.message},
-              {"symbol_path", f.symbol_path},
-              {"count", f.count},
-              {"progress", f.progress}};
-  if (!f.terminal.empty()) out["terminal"] = f.terminal;
-  if (!f.primitive.empty()) {
-    out["primitive"] = f.primitive;
-    out["distance"] = std::isfinite(f.distance) ? json(f.distance) : json(nullptr);
-    out["phase"] = f.phase;
-    if (f.dimension >= 0 && static_cast<std::size_t>(f.dimension) < job.library->dims.size())
-      out["dimension"] = job.library->dims[static_cast<std::size_t>(f.dimension)];
-  }
-  if (!f.primitives.empty()) out["primitives"] = f.primitives;
-  if (!f.keyword.empty()) out["keyword"] = f.keyword;
-  if (!f.label.empty()) out["label"] = f.label;
-  if (f.index >= 0) out["index"] = f.index;
-  if (f.point.size() > 0) out["point"] = partial_point_to_json(f.point, job.library->dims);
-  if (!f.after.empty()) out["after"] = f.after;
-  return out;
-}
-
 }  // namespace
 
 Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& context) {
@@ -454,42 +323,6 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
                               job.library->name + "'",
                           std::move(problems));
   return job;
-}
-
-json sequence_result_to_json(const evaluation::Result& result, const SequenceJob& job) {
-  json sequences = json::array();
-  for (const auto& seq : result.sequences) {
-    std::vector<json> steps;
-    steps.reserve(seq.steps.size());
-    for (const auto& s : seq.steps) steps.push_back(step_to_json(s, job));
-    json terminals = json::array();
-    for (auto t : seq.terminals) terminals.push_back(job.grammar->symbol_name(t));
-    json tree = tree_to_json(seq, steps, job);
-    sequences.push_back({{"terminals", std::move(terminals)},
-                         {"probability", seq.probability},
-                         {"steps", std::move(steps)},
-                         {"tree", std::move(tree)}});
-  }
-  json stats = {{"evaluations", result.stats.evaluations},
-                {"backtracks", result.stats.backtracks},
-                {"conditionings", result.stats.conditionings},
-                {"derivations", result.stats.derivations},
-                {"deepest", result.stats.deepest}};
-  if (job.report_elapsed) stats["elapsed_ms"] = result.stats.elapsed_ms;
-  json out = {{"status", evaluation::to_string(result.status)},
-              {"seed", job.request.seed},
-              {"sequences", std::move(sequences)},
-              {"stats", std::move(stats)}};
-  if (result.status != evaluation::Status::solved) {
-    out["reason"] = result.reason;
-    json failures = json::array();
-    for (const auto& f : result.failures) failures.push_back(failure_to_json(f, job));
-    out["failures"] = std::move(failures);
-  }
-  if (result.status == evaluation::Status::budget_exhausted)
-    out["bound"] = evaluation::to_string(result.bound);
-  if (job.request.mode == evaluation::Mode::sample) out["draws"] = result.draws_completed;
-  return out;
 }
 
 }  // namespace mpseq::api

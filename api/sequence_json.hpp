@@ -1,5 +1,6 @@
 #pragma once
-// JSON <-> sequencing requests and results (API.md "Sequence request" / "Sequence response").
+// JSON -> sequencing requests (API.md "Sequence request"); results are written by
+// api/sequence_result_text.hpp.
 // The grammar and library are an id or name resolved through the catalog, or given inline (the
 // grammar as JSON or as a notation string, the library as JSON). Every bad field is a located problem.
 #include <memory>
@@ -9,7 +10,6 @@
 #include "api/handler.hpp"
 #include "engine/core/expected.hpp"
 #include "engine/evaluation/request.hpp"
-#include "engine/evaluation/result.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/primitives/library.hpp"
 
@@ -28,9 +28,5 @@ struct SequenceJob {
 
 // Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").
 Expected<SequenceJob> sequence_job_from_json(const nlohmann::json& body, const Context& context);
-
-// The response body without "id" (the transport adds it): status, seed, sequences, reason,
-// failures and stats.
-nlohmann::json sequence_result_to_json(const evaluation::Result& result, const SequenceJob& job);
 
 }  // namespace mpseq::api

@@ -10,7 +10,7 @@
 
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
-#include "api/json_text.hpp"
+#include "api/json_writer.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_handler.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
@@ -185,16 +185,26 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
   auto sequence = answer_sequence(sequence_request, ctx, request.request_id);
   if (!sequence.ok) return sequence.problem;
 
-  std::vector<std::string> left;
+  // Written directly: the sequence is already text. Members in name order, as a json object has them.
+  JsonWriter out(sequence.result.size() + 512);
+  out.begin_object();
+  out.key("board");
+  out.value(chosen->after.str());
+  out.key("field");
+  out.value(chosen->field);
+  out.key("outcome");
+  out.value(ttt::to_string(chosen->after.outcome()));
+  out.key("sequence");
+  out.raw(sequence.result);
+  out.key("stone");
+  out.value(chosen->stone);
+  out.key("stones");
+  out.begin_array();
   for (const auto& s : m.stones)
-    if (s != chosen->stone) left.push_back(s);
-  json out = {{"field", chosen->field},
-              {"stone", chosen->stone},
-              {"board", chosen->after.str()},
-              {"outcome", ttt::to_string(chosen->after.outcome())},
-              {"stones", left},
-              {"sequence", std::move(sequence.result)}};
-  auto response = json_response(200, json_text(out));
+    if (s != chosen->stone) out.value(s);
+  out.end_array();
+  out.end_object();
+  auto response = json_response(200, out.take());
   response.outcome = std::move(sequence.outcome);
   return response;
 }

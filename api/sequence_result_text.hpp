@@ -1,0 +1,19 @@
+#pragma once
+// A sequencing result as JSON text (API.md "Sequence response"), written directly from the engine's
+// types. It is the value the nlohmann::json tree of earlier versions held, with its member order
+// (nlohmann's std::map: sorted by name), so the text of a given result is stable; only the digits
+// of doubles may differ from dump()'s (see append_json_number), never their values.
+#include <string>
+
+#include "api/json_writer.hpp"
+#include "api/sequence_json.hpp"
+#include "engine/evaluation/result.hpp"
+
+namespace mpseq::api {
+
+// The response body without "id" (the transport adds it): status, seed, sequences, reason,
+// failures and stats. No recursion: parse trees of any depth are written with an explicit stack.
+void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job);
+std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job);
+
+}  // namespace mpseq::api
