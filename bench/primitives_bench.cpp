@@ -69,6 +69,30 @@ BENCHMARK(BM_CovarianceRankUpdate)
     ->Args({7, 35})
     ->Unit(benchmark::kMicrosecond);
 
+// The downdate on each vector path (0 scalar, 1 sse2, 2 avx): all give the same bits,
+// so this is the only place the paths differ.
+void BM_CovarianceRankUpdateByPath(benchmark::State& state) {
+  const int dims = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const auto path = static_cast<VectorPath>(state.range(2));
+  if (!vector_path_available(path)) {
+    state.SkipWithError("this CPU lacks the path");
+    return;
+  }
+  const auto promp = bench_promp(dims, n);
+  Random rng(5);
+  Eigen::MatrixXd b(promp->cov().rows(), dims);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = 1e-3 * rng.normal();
+  for (auto _ : state) {
+    Eigen::MatrixXd cov = subtract_outer_product(promp->cov(), b, path);
+    benchmark::DoNotOptimize(cov.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(to_string(path));
+}
+BENCHMARK(BM_CovarianceRankUpdateByPath)
+    ->ArgsProduct({{7}, {20, 35}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
+
 // The same with Eigen's symmetric rank-d update (copy, SYRK on the lower triangle, mirror), for
 // comparison with the panel kernel above.
 void BM_CovarianceRankUpdateEigen(benchmark::State& state) {

@@ -181,11 +181,11 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   Eigen::MatrixXd s(m, m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    for (Eigen::Index k = 0; k < m; ++k) {
-      double acc = 0.0;
-      for (Eigen::Index c = 0; c < n; ++c) acc += phi[c] * sigma_psi_t(offset + c, k);
-      s(j, k) = acc;
-    }
+    // All m sums of the row at once (each still in the order c = 0, 1, ...): m independent chains
+    // instead of one chain of m n dependent additions.
+    for (Eigen::Index k = 0; k < m; ++k) s(j, k) = 0.0;
+    for (Eigen::Index c = 0; c < n; ++c)
+      for (Eigen::Index k = 0; k < m; ++k) s(j, k) += phi[c] * sigma_psi_t(offset + c, k);
   }
   s = 0.5 * (s + s.transpose()).eval();
   for (Eigen::Index j = 0; j < m; ++j)
