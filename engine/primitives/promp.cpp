@@ -23,6 +23,15 @@ ProMP::ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorX
       tables_(std::move(tables)),
       dims_(dims),
       mean_(std::move(mean)),
+      cov_(std::make_shared<const WeightCovariance>(std::move(cov))),
+      noise_(std::move(noise)) {}
+
+ProMP::ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorXd mean,
+             std::shared_ptr<const WeightCovariance> cov, Eigen::VectorXd noise)
+    : basis_(tables->basis()),
+      tables_(std::move(tables)),
+      dims_(dims),
+      mean_(std::move(mean)),
       cov_(std::move(cov)),
       noise_(std::move(noise)) {}
 
@@ -71,10 +80,10 @@ void ProMP::marginal_into(const std::vector<int>& given, const Eigen::VectorXd& 
     const Eigen::Index oj = static_cast<Eigen::Index>(dj) * n;
     g.mean[j] = phi.dot(mean_.segment(oj, n));
     // The variance by the kernel's formula (the same bits as a trajectory or the grid there).
-    g.cov(j, j) = quadratic_form(phi.data(), 1, cov_.block(oj, oj, n, n)) + noise_[dj];
+    g.cov(j, j) = quadratic_form(phi.data(), 1, cov().block(oj, oj, n, n)) + noise_[dj];
     for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
       const int dk = given[static_cast<std::size_t>(k)];
-      work.noalias() = cov_.block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
+      work.noalias() = cov().block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
       const double c = phi.dot(work);
       g.cov(j, k) = c;
       g.cov(k, j) = c;
@@ -93,13 +102,14 @@ std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& opti
   // variances (k == j) are filled when the metric reads nothing else.
   Eigen::MatrixXd covs(grid.rows(), m * (m + 1) / 2);
   Eigen::MatrixXd product(diagonal_only ? 0 : grid.rows(), n);
+  const auto grid_variances = cov_->variances(*tables_, kPhaseGridPoints, dims_);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index oj = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
     means.col(j).noalias() = grid * mean_.segment(oj, n);
-    quadratic_forms(grid, cov_.block(oj, oj, n, n), covs.col(j * (j + 1) / 2 + j));
+    covs.col(j * (j + 1) / 2 + j) = grid_variances->col(p.dims[static_cast<std::size_t>(j)]);
     for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
       const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
-      product.noalias() = grid * cov_.block(oj, ok, n, n);
+      product.noalias() = grid * cov().block(oj, ok, n, n);
       covs.col(j * (j + 1) / 2 + k) = product.cwiseProduct(grid).rowwise().sum();
     }
   }
@@ -156,27 +166,17 @@ Expected<std::shared_ptr<const Primitive>> ProMP::condition(const Point& p, doub
   return std::shared_ptr<const Primitive>(std::move(conditioned).value());
 }
 
-Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, double phase) const {
-  if (!point_is_valid(p, dims_))
-    return Error::invalid(
-        "the point must give valid, ascending dimensions with finite values and noise >= 0");
-  if (!(phase >= 0.0 && phase <= 1.0)) return Error::invalid("the phase must be in [0, 1]");
+CovarianceUpdate ProMP::covariance_update(const Point& p, const Eigen::VectorXd& phi) const {
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
-  if (m == 0) return std::make_shared<const ProMP>(*this);
   const int n = basis_.n;
-  const Eigen::Index total = mean_.size();
-  Eigen::VectorXd phi(n);
-  tables_->activations(phase, phi);
-
+  const Eigen::MatrixXd& sigma = cov();
+  CovarianceUpdate update;
   // Psi touches one dimension's n weights per row, so Sigma Psi^T is a set of n-column blocks of
   // Sigma times phi (N x m), never a dense N x N times N x m product.
-  Eigen::MatrixXd sigma_psi_t(total, m);
-  Eigen::VectorXd residual(m);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    combine_columns(cov_, offset, phi, sigma_psi_t.col(j));
-    residual[j] = p.values[j] - phi.dot(mean_.segment(offset, n));
-  }
+  Eigen::MatrixXd& b = update.b;
+  b.resize(mean_.size(), m);
+  for (Eigen::Index j = 0; j < m; ++j)
+    combine_columns(sigma, static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n, phi, b.col(j));
   // S = Sigma* + Psi Sigma Psi^T (m x m), symmetrised; the loops are small enough to write out.
   Eigen::MatrixXd s(m, m);
   for (Eigen::Index j = 0; j < m; ++j) {
@@ -185,40 +185,68 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
     // instead of one chain of m n dependent additions.
     for (Eigen::Index k = 0; k < m; ++k) s(j, k) = 0.0;
     for (Eigen::Index c = 0; c < n; ++c)
-      for (Eigen::Index k = 0; k < m; ++k) s(j, k) += phi[c] * sigma_psi_t(offset + c, k);
+      for (Eigen::Index k = 0; k < m; ++k) s(j, k) += phi[c] * b(offset + c, k);
   }
   s = 0.5 * (s + s.transpose()).eval();
   for (Eigen::Index j = 0; j < m; ++j)
     s(j, j) += p.noise ? *p.noise : noise_[p.dims[static_cast<std::size_t>(j)]];
+
   // Cholesky of S; a noiseless point on a degenerate direction makes S singular, and then a
   // jitter relative to S's scale stands in for the missing noise.
   Eigen::LLT<Eigen::MatrixXd> llt(s);
   // The scale of the prior variance at this phase, so the jitter is meaningful even when S itself
   // has collapsed to (rounding noise around) zero after earlier noiseless conditionings.
-  const double prior_scale = cov_.diagonal().maxCoeff() * phi.squaredNorm();
+  const double prior_scale = sigma.diagonal().maxCoeff() * phi.squaredNorm();
   const double scale = std::max({s.diagonal().cwiseAbs().maxCoeff(), prior_scale, 1e-300});
   for (double jitter = 1e-14; llt.info() != Eigen::Success && jitter < 1.0; jitter *= 100.0) {
     Eigen::MatrixXd sj = s;
     sj.diagonal().array() += jitter * scale;
     llt.compute(sj);
   }
-  if (llt.info() != Eigen::Success)
-    return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
+  if (llt.info() != Eigen::Success) return update;
 
   // With S = L L^T and B = Sigma Psi^T L^-T (N x m): K (y - Psi mu) = B L^-1 r and K Psi Sigma = B B^T.
-  // B = Sigma Psi^T L^-T column by column (forward substitution over m <= dims columns): plain
-  // column operations, so the rounding does not depend on how a library blocks a triangular solve.
-  Eigen::MatrixXd& b = sigma_psi_t;
-  const Eigen::MatrixXd l = llt.matrixL();
+  // B column by column (forward substitution over m <= dims columns): plain column operations, so
+  // the rounding does not depend on how a library blocks a triangular solve.
+  update.l = llt.matrixL();
+  const Eigen::MatrixXd& l = update.l;
   for (Eigen::Index j = 0; j < m; ++j) {
     for (Eigen::Index k = 0; k < j; ++k) b.col(j) -= l(j, k) * b.col(k);
     b.col(j) /= l(j, j);
   }
-  llt.matrixL().solveInPlace(residual);
+  update.conditioned = std::make_shared<const WeightCovariance>(subtract_outer_product(sigma, b));
+  return update;
+}
+
+Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, double phase) const {
+  if (!point_is_valid(p, dims_))
+    return Error::invalid(
+        "the point must give valid, ascending dimensions with finite values and noise >= 0");
+  if (!(phase >= 0.0 && phase <= 1.0)) return Error::invalid("the phase must be in [0, 1]");
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  if (m == 0) return std::make_shared<const ProMP>(*this);
+  const int n = basis_.n;
+  Eigen::VectorXd phi(n);
+  tables_->activations(phase, phi);
+
+  // A full point at phase 0 with the primitive's own noise (how an evaluation starts every step)
+  // changes the covariance the same way every time: computed once, kept with the covariance.
+  const bool start = phase == 0.0 && !p.noise && m == dims_;  // valid points list dims ascending
+  CovarianceUpdate general;
+  const CovarianceUpdate& update = start ? cov_->start_update([&] { return covariance_update(p, phi); })
+                                         : (general = covariance_update(p, phi));
+  if (!update.conditioned)
+    return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
+
+  Eigen::VectorXd residual(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
+    residual[j] = p.values[j] - phi.dot(mean_.segment(offset, n));
+  }
+  update.l.triangularView<Eigen::Lower>().solveInPlace(residual);
   Eigen::VectorXd mean = mean_;
-  for (Eigen::Index j = 0; j < m; ++j) mean += residual[j] * b.col(j);
-  Eigen::MatrixXd cov = subtract_outer_product(cov_, b);
-  return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), std::move(cov), noise_);
+  for (Eigen::Index j = 0; j < m; ++j) mean += residual[j] * update.b.col(j);
+  return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), update.conditioned, noise_);
 }
 
 Eigen::VectorXd ProMP::startpoint() const {
@@ -248,12 +276,11 @@ Trajectory ProMP::trajectory(int samples) const {
   const Eigen::MatrixXd& phi = *table;
   for (int s = 0; s < samples; ++s) t.phase.push_back(samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1));
   // Per dimension: the means Phi mu_i and the variances diag(Phi Sigma_ii Phi^T), as products.
-  Eigen::VectorXd var(samples);
+  const auto var = cov_->variances(*tables_, samples, dims_);
   for (int i = 0; i < dims_; ++i) {
     const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
     t.mean.col(i).noalias() = phi * mean_.segment(offset, n);
-    quadratic_forms(phi, cov_.block(offset, offset, n, n), var);
-    t.std.col(i) = ((var.array() + noise_[i]).max(0.0)).sqrt();
+    t.std.col(i) = ((var->col(i).array() + noise_[i]).max(0.0)).sqrt();
   }
   return t;
 }
@@ -261,7 +288,7 @@ Trajectory ProMP::trajectory(int samples) const {
 Eigen::MatrixXd ProMP::sample(std::uint64_t seed, int samples) const {
   samples = std::max(samples, 1);
   Random rng(seed);
-  const Eigen::VectorXd w = draw_gaussian(mean_, cov_, rng);
+  const Eigen::VectorXd w = draw_gaussian(mean_, cov(), rng);
   const int n = basis_.n;
   const auto table = tables_->evenly_spaced(samples);
   Eigen::MatrixXd out(samples, dims_);

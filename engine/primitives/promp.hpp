@@ -11,6 +11,7 @@
 #include "engine/primitives/basis.hpp"
 #include "engine/primitives/basis_tables.hpp"
 #include "engine/primitives/primitive.hpp"
+#include "engine/primitives/weight_covariance.hpp"
 
 namespace mpseq::primitives {
 
@@ -42,7 +43,7 @@ class ProMP final : public Primitive {
 
   const GaussianBasis& basis() const { return basis_; }
   const Eigen::VectorXd& mean() const { return mean_; }
-  const Eigen::MatrixXd& cov() const { return cov_; }
+  const Eigen::MatrixXd& cov() const { return cov_->matrix(); }
   const Eigen::VectorXd& noise() const { return noise_; }
 
   // Trusted construction (inputs already validated); use create() for anything from outside.
@@ -50,11 +51,17 @@ class ProMP final : public Primitive {
   // The same sharing the basis tables of a ProMP with this basis (conditioning keeps them).
   ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov,
         Eigen::VectorXd noise);
+  // The same with a covariance (and what is derived from it) shared with other ProMPs.
+  ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorXd mean,
+        std::shared_ptr<const WeightCovariance> cov, Eigen::VectorXd noise);
 
  private:
   // Mean and the given covariance entries (only variances when `diagonal_only`) at activations phi.
   void marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
                      Gaussian& g, Eigen::VectorXd& work) const;
+  // Sigma' and its factors for a point on p's dimensions at activations phi; an empty
+  // `conditioned` when the innovation covariance does not factorise even with jitter.
+  CovarianceUpdate covariance_update(const Point& p, const Eigen::VectorXd& phi) const;
   // reach at every most-likely-phase grid point at once, from the tabulated activations.
   std::vector<Reach> reach_on_grid(const Point& p, const ReachOptions& options) const;
 
@@ -62,7 +69,7 @@ class ProMP final : public Primitive {
   std::shared_ptr<const BasisTables> tables_;  // immutable after construction; shared
   int dims_;
   Eigen::VectorXd mean_;
-  Eigen::MatrixXd cov_;
+  std::shared_ptr<const WeightCovariance> cov_;
   Eigen::VectorXd noise_;
 };
 
