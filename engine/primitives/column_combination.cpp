@@ -76,7 +76,7 @@ Eigen::Index combine_sse2(const double* a, Eigen::Index rows, const double* w, E
 
 }  // namespace
 
-void combine_columns(const Eigen::MatrixXd& a, Eigen::Index first, const Eigen::VectorXd& w,
+void combine_columns(const Eigen::MatrixXd& a, Eigen::Index first, const Eigen::Ref<const Eigen::VectorXd>& w,
                      Eigen::Ref<Eigen::VectorXd> out, VectorPath path) {
   const Eigen::Index rows = a.rows(), n = w.size();
   const double* cols = a.data() + first * rows;

@@ -105,7 +105,7 @@ std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& opti
   const auto grid_variances = cov_->variances(*tables_, kPhaseGridPoints, dims_);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index oj = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    means.col(j).noalias() = grid * mean_.segment(oj, n);
+    combine_columns(grid, 0, mean_.segment(oj, n), means.col(j));
     covs.col(j * (j + 1) / 2 + j) = grid_variances->col(p.dims[static_cast<std::size_t>(j)]);
     for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
       const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
@@ -279,7 +279,7 @@ Trajectory ProMP::trajectory(int samples) const {
   const auto var = cov_->variances(*tables_, samples, dims_);
   for (int i = 0; i < dims_; ++i) {
     const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
-    t.mean.col(i).noalias() = phi * mean_.segment(offset, n);
+    combine_columns(phi, 0, mean_.segment(offset, n), t.mean.col(i));
     t.std.col(i) = ((var->col(i).array() + noise_[i]).max(0.0)).sqrt();
   }
   return t;
