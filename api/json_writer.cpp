@@ -14,8 +14,20 @@ void append_json_number(std::string& out, double d) {
   char buf[32];  // the longest shortest form is 24 characters ("-2.2250738585072014e-308")
   const char* end = std::to_chars(buf, buf + sizeof buf, d).ptr;
   const std::string_view text(buf, static_cast<std::size_t>(end - buf));
+  if (text.find_first_of(".e") != std::string_view::npos) {
+    out += text;
+    return;
+  }
+  // An integral value. Fixed notation spells out every digit ("852273870066328272896"): the
+  // exponent form is taken when it is shorter than that with ".0".
+  char sci[32];
+  const char* sci_end = std::to_chars(sci, sci + sizeof sci, d, std::chars_format::scientific).ptr;
+  if (sci_end - sci < end - buf + 2) {
+    out.append(sci, static_cast<std::size_t>(sci_end - sci));
+    return;
+  }
   out += text;
-  if (text.find_first_of(".e") == std::string_view::npos) out += ".0";
+  out += ".0";
 }
 
 void append_json_string(std::string& out, std::string_view s) {
