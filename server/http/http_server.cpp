@@ -1,6 +1,7 @@
 #include "server/http/http_server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <thread>
@@ -96,6 +97,12 @@ const char* reason(int status) {
   }
 }
 
+// Debian's httplib 0.11.4 is a compiled library that listens with a backlog of 5: 32 clients
+// connecting at once overflowed the accept queue and the dropped SYNs came back after the kernel's
+// 1 s retransmission timeout (p99 near 900 ms under wrk while p50 was 30 ms). The kernel caps this
+// at net.core.somaxconn.
+constexpr int kListenBacklog = 1024;
+
 }  // namespace
 
 HttpServer::HttpServer(Service& service, const ServerConfig& config)
@@ -104,6 +111,11 @@ HttpServer::HttpServer(Service& service, const ServerConfig& config)
   const auto http_threads = static_cast<std::size_t>(config.http_threads);
   s.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
   s.set_tcp_nodelay(true);
+  // httplib's own options (address reuse), and the listening socket kept to raise its backlog.
+  s.set_socket_options([this](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listen_socket_ = sock;
+  });
   s.set_read_timeout(config.read_timeout_s, 0);
   s.set_write_timeout(config.write_timeout_s, 0);
   s.set_keep_alive_timeout(config.keep_alive_timeout_s);
@@ -169,14 +181,17 @@ HttpServer::HttpServer(Service& service, const ServerConfig& config)
 HttpServer::~HttpServer() = default;
 
 Expected<int> HttpServer::bind() {
-  if (config_.port == 0) {
-    const int port = server_->bind_to_any_port(config_.host);
+  int port = config_.port;
+  if (port == 0) {
+    port = server_->bind_to_any_port(config_.host);
     if (port <= 0) return Error{ErrorCode::internal, "cannot bind to " + config_.host, {}};
-    return port;
-  }
-  if (!server_->bind_to_port(config_.host, config_.port))
+  } else if (!server_->bind_to_port(config_.host, config_.port)) {
     return Error{ErrorCode::internal, "cannot bind to " + config_.host + ":" + std::to_string(config_.port), {}};
-  return config_.port;
+  }
+  // listen() again on a listening socket only changes its backlog (Linux).
+  if (listen_socket_ >= 0 && ::listen(listen_socket_, kListenBacklog) != 0)
+    return Error{ErrorCode::internal, "cannot set the listen backlog on " + config_.host, {}};
+  return port;
 }
 
 bool HttpServer::run() { return server_->listen_after_bind(); }

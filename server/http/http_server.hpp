@@ -28,6 +28,7 @@ class HttpServer {
   Service& service_;
   const ServerConfig& config_;
   std::unique_ptr<httplib::Server> server_;
+  int listen_socket_ = -1;  // set by httplib's socket-options hook when it creates the socket
 };
 
 }  // namespace mpseq::server

@@ -2,6 +2,15 @@
 // raw sockets for the malformed requests the hardening rules exist for.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -475,6 +484,57 @@ TEST(ServeStartTest, AnUnusableDataDirectoryEndsTheStartWithItsCause) {
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(8)) << "the start hung";
     EXPECT_NE(server.log().find("cannot create the data directory"), std::string::npos) << server.log();
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A burst of clients connecting at once must not overflow the accept queue (httplib's own backlog
+// is 5: the SYNs beyond it were dropped and retried by the kernel a second later, which was the p99
+// of the wrk runs). With the server stopped nothing is accepted, so exactly the backlog's worth of
+// connections completes; 64 must.
+TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
+  const std::string dir = make_temp_dir("mpseq-e2e-backlog");
+  ServerProcess server(dir);
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  ASSERT_EQ(kill(server.pid(), SIGSTOP), 0);
+  constexpr int kClients = 64;
+  std::vector<int> fds;
+  for (int i = 0; i < kClients; ++i) {
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(server.port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const int rc = connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    ASSERT_TRUE(rc == 0 || errno == EINPROGRESS) << std::strerror(errno);
+    fds.push_back(fd);
+  }
+  // A handshake on loopback takes microseconds; a dropped SYN is retried only after 1 s.
+  int connected = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  std::vector<bool> done(kClients, false);
+  while (connected < kClients && std::chrono::steady_clock::now() < until) {
+    for (int i = 0; i < kClients; ++i) {
+      if (done[static_cast<std::size_t>(i)]) continue;
+      pollfd p{fds[static_cast<std::size_t>(i)], POLLOUT, 0};
+      int error = 0;
+      socklen_t len = sizeof error;
+      if (poll(&p, 1, 0) == 1 &&
+          getsockopt(fds[static_cast<std::size_t>(i)], SOL_SOCKET, SO_ERROR, &error, &len) == 0 && error == 0) {
+        done[static_cast<std::size_t>(i)] = true;
+        ++connected;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(kill(server.pid(), SIGCONT), 0);
+  EXPECT_EQ(connected, kClients) << "connections beyond the listen backlog were dropped";
+  for (int fd : fds) close(fd);
+  httplib::Client c("127.0.0.1", server.port());
+  auto r = c.Get("/healthz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(server.terminate(), 0) << server.log();
   std::filesystem::remove_all(dir);
 }
 
