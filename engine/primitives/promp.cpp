@@ -233,8 +233,8 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   // changes the covariance the same way every time: computed once, kept with the covariance.
   const bool start = phase == 0.0 && !p.noise && m == dims_;  // valid points list dims ascending
   CovarianceUpdate general;
-  const CovarianceUpdate& update = start ? cov_->start_update([&] { return covariance_update(p, phi); })
-                                         : (general = covariance_update(p, phi));
+  if (!start) general = covariance_update(p, phi);
+  const CovarianceUpdate& update = start ? cov_->start_update([&] { return covariance_update(p, phi); }) : general;
   if (!update.conditioned)
     return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
 

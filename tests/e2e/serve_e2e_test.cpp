@@ -496,8 +496,18 @@ TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
   ServerProcess server(dir);
   ASSERT_TRUE(server.wait_ready()) << server.log();
   ASSERT_EQ(kill(server.pid(), SIGSTOP), 0);
-  constexpr int kClients = 64;
+  // Whatever fails below, the server runs again and the sockets close (a stopped server would only
+  // end by SIGKILL after terminate()'s timeout).
   std::vector<int> fds;
+  struct Resume {
+    pid_t pid;
+    std::vector<int>& fds;
+    ~Resume() {
+      kill(pid, SIGCONT);
+      for (int fd : fds) close(fd);
+    }
+  } resume{server.pid(), fds};
+  constexpr int kClients = 64;
   for (int i = 0; i < kClients; ++i) {
     const int fd = socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
     ASSERT_GE(fd, 0);
@@ -529,7 +539,8 @@ TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
   }
   ASSERT_EQ(kill(server.pid(), SIGCONT), 0);
   EXPECT_EQ(connected, kClients) << "connections beyond the listen backlog were dropped";
-  for (int fd : fds) close(fd);
+  for (int fd : fds) close(fd);  // before terminate(): the drain would wait for idle connections
+  fds.clear();
   httplib::Client c("127.0.0.1", server.port());
   auto r = c.Get("/healthz");
   ASSERT_TRUE(r);
