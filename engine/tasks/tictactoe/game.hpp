@@ -45,7 +45,8 @@ const std::array<std::array<int, 3>, 8>& lines();
 Expected<void> check_robot_turn(const Board& board);
 
 // The game-theoretic value of `board` for the player to move (X moves when the counts are equal),
-// as +1/0/-1 for win/draw/loss with perfect play.
+// as +1/0/-1 for win/draw/loss with perfect play. Defined for legal stone counts (X equal to O or
+// one more); any other board scores 0 (the table of all boards is solved once per process).
 int value_for_mover(const Board& board);
 
 // Every field that keeps the robot's best achievable result; among wins the fastest, among losses
