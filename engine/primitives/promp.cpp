@@ -63,73 +63,90 @@ Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
 }
 
 Gaussian ProMP::marginal(const std::vector<int>& given, double phase, bool diagonal_only) const {
-  Eigen::VectorXd phi(basis_.n), work(basis_.n);
+  Eigen::VectorXd phi(basis_.n);
   tables_->activations(phase, phi);
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
-  marginal_into(given, phi, diagonal_only, g, work);
+  marginal_into(given, phi, diagonal_only, g);
   return g;
 }
 
 void ProMP::marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
-                          Gaussian& g, Eigen::VectorXd& work) const {
+                          Gaussian& g) const {
   const int n = basis_.n;
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   for (Eigen::Index j = 0; j < m; ++j) {
     const int dj = given[static_cast<std::size_t>(j)];
     const Eigen::Index oj = static_cast<Eigen::Index>(dj) * n;
-    g.mean[j] = phi.dot(mean_.segment(oj, n));
-    // The variance by the kernel's formula (the same bits as a trajectory or the grid there).
+    // The mean and the variance by the kernels' formulas: the same bits as a trajectory or the grid
+    // at that phase.
+    g.mean[j] = mean_along(phi.data(), 1, dj);
     g.cov(j, j) = quadratic_form(phi.data(), 1, cov().block(oj, oj, n, n)) + noise_[dj];
     for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
-      const int dk = given[static_cast<std::size_t>(k)];
-      work.noalias() = cov().block(static_cast<Eigen::Index>(dj) * n, static_cast<Eigen::Index>(dk) * n, n, n) * phi;
-      const double c = phi.dot(work);
-      g.cov(j, k) = c;
-      g.cov(k, j) = c;
+      const Eigen::Index ok = static_cast<Eigen::Index>(given[static_cast<std::size_t>(k)]) * n;
+      g.cov(j, k) = g.cov(k, j) = bilinear_form(phi.data(), 1, cov().block(oj, ok, n, n));
     }
   }
 }
 
-std::vector<Reach> ProMP::reach_on_grid(const Point& p, const ReachOptions& options) const {
-  // Means and (co)variances of the given dimensions at all grid phases as a few (grid x n) products.
+Reach ProMP::best_on_grid(const Point& p, const ReachOptions& options) const {
+  // Means and (co)variances of the given dimensions at all grid phases as a few (grid x n) products;
+  // the variances come from the covariance's cached table.
   const int n = basis_.n;
   const Eigen::MatrixXd& grid = tables_->grid();
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   const bool diagonal_only = options.metric == Metric::per_dimension;
   Eigen::MatrixXd means(grid.rows(), m);
-  // Column j (j + 1) / 2 + k holds the (j, k <= j) covariance at every grid phase; only the
-  // variances (k == j) are filled when the metric reads nothing else.
-  Eigen::MatrixXd covs(grid.rows(), m * (m + 1) / 2);
-  Eigen::MatrixXd product(diagonal_only ? 0 : grid.rows(), n);
   const auto grid_variances = cov_->variances(*tables_, kPhaseGridPoints, dims_);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const Eigen::Index oj = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    combine_columns(grid, 0, mean_.segment(oj, n), means.col(j));
-    covs.col(j * (j + 1) / 2 + j) = grid_variances->col(p.dims[static_cast<std::size_t>(j)]);
-    for (Eigen::Index k = 0; !diagonal_only && k < j; ++k) {
-      const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
-      product.noalias() = grid * cov().block(oj, ok, n, n);
-      covs.col(j * (j + 1) / 2 + k) = product.cwiseProduct(grid).rowwise().sum();
+  for (Eigen::Index j = 0; j < m; ++j)
+    combine_columns(grid, 0, mean_.segment(static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n, n),
+                    means.col(j));
+  // The first grid point with the smallest distance wins, as most_likely_phase expects.
+  Reach best;
+  best.distance = std::numeric_limits<double>::infinity();
+  bool have_best = false;
+  auto offer = [&](Reach r, Eigen::Index i) {
+    r.phase = static_cast<double>(i) / (kPhaseGridPoints - 1);
+    if (!have_best || r.distance < best.distance) {
+      best = r;
+      have_best = true;
     }
+  };
+  if (diagonal_only) {
+    // distance_from's per-dimension metric written over the table, so nothing is copied per phase.
+    for (Eigen::Index i = 0; i < grid.rows(); ++i) {
+      Reach r;
+      double worst = m == 0 ? 0.0 : -1.0;
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const int dj = p.dims[static_cast<std::size_t>(j)];
+        const double zi = standardised_distance(p.values[j] - means(i, j), (*grid_variances)(i, dj) + noise_[dj]);
+        if (zi > worst) {
+          worst = zi;
+          r.worst_dim = dj;
+        }
+      }
+      r.distance = worst;
+      r.reachable = m == 0 || worst <= options.k_sigma;
+      offer(r, i);
+    }
+    return best;
   }
-  std::vector<Reach> out(static_cast<std::size_t>(grid.rows()));
+  // The cross-covariances by the same form a single phase uses (Mahalanobis only reads them).
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
   for (Eigen::Index i = 0; i < grid.rows(); ++i) {
     for (Eigen::Index j = 0; j < m; ++j) {
+      const int dj = p.dims[static_cast<std::size_t>(j)];
+      const Eigen::Index oj = static_cast<Eigen::Index>(dj) * n;
       g.mean[j] = means(i, j);
-      for (Eigen::Index k = diagonal_only ? j : 0; k <= j; ++k) {
-        const double c = covs(i, j * (j + 1) / 2 + k);
-        g.cov(j, k) = c;
-        g.cov(k, j) = c;
+      for (Eigen::Index k = 0; k < j; ++k) {
+        const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
+        g.cov(j, k) = g.cov(k, j) = bilinear_form(grid.data() + i, grid.rows(), cov().block(oj, ok, n, n));
       }
-      g.cov(j, j) += noise_[p.dims[static_cast<std::size_t>(j)]];
+      g.cov(j, j) = (*grid_variances)(i, dj) + noise_[dj];
     }
-    Reach& r = out[static_cast<std::size_t>(i)];
-    r = distance_from(p, g.mean, g.cov, options);
-    r.phase = static_cast<double>(i) / (kPhaseGridPoints - 1);
+    offer(distance_from(p, g.mean, g.cov, options), i);
   }
-  return out;
+  return best;
 }
 
 Gaussian ProMP::state(double phase) const {
@@ -148,16 +165,16 @@ Reach ProMP::reach(const Point& p, std::optional<double> phase, const ReachOptio
   const bool diagonal_only = options.metric == Metric::per_dimension;  // variances are all it reads
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
-  Eigen::VectorXd phi(basis_.n), work(basis_.n);
+  Eigen::VectorXd phi(basis_.n);
   auto at = [&](double z) {
     tables_->activations(z, phi);
-    marginal_into(p.dims, phi, diagonal_only, g, work);
+    marginal_into(p.dims, phi, diagonal_only, g);
     Reach r = distance_from(p, g.mean, g.cov, options);
     r.phase = z;
     return r;
   };
   if (phase) return at(std::clamp(*phase, 0.0, 1.0));
-  return most_likely_phase(reach_on_grid(p, options), at);
+  return most_likely_phase(best_on_grid(p, options), at);
 }
 
 Expected<std::shared_ptr<const Primitive>> ProMP::condition(const Point& p, double phase) const {
@@ -249,22 +266,15 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   return std::make_shared<const ProMP>(tables_, dims_, std::move(mean), update.conditioned, noise_);
 }
 
-Eigen::VectorXd ProMP::startpoint() const {
-  const int n = basis_.n;
-  const Eigen::VectorXd phi = tables_->grid().row(0).transpose();  // phase 0, as state(0) reads it
-  Eigen::VectorXd start(dims_);
-  for (int i = 0; i < dims_; ++i) start[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n));
-  return start;
+Eigen::VectorXd ProMP::mean_at_row(const Eigen::MatrixXd& table, Eigen::Index row) const {
+  Eigen::VectorXd out(dims_);
+  for (int i = 0; i < dims_; ++i) out[i] = mean_along(table.data() + row, table.rows(), i);
+  return out;
 }
 
-Eigen::VectorXd ProMP::endpoint() const {
-  const int n = basis_.n;
-  const auto phi = tables_->grid().row(kPhaseGridPoints - 1);  // phase 1
-  Eigen::VectorXd end(dims_);
-  for (int i = 0; i < dims_; ++i)
-    end[i] = phi.dot(mean_.segment(static_cast<Eigen::Index>(i) * n, n).transpose());
-  return end;
-}
+Eigen::VectorXd ProMP::startpoint() const { return mean_at_row(tables_->grid(), 0); }
+
+Eigen::VectorXd ProMP::endpoint() const { return mean_at_row(tables_->grid(), kPhaseGridPoints - 1); }
 
 Trajectory ProMP::trajectory(int samples) const {
   samples = std::max(samples, 1);

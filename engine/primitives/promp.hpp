@@ -56,14 +56,25 @@ class ProMP final : public Primitive {
         std::shared_ptr<const WeightCovariance> cov, Eigen::VectorXd noise);
 
  private:
+  // phi^T mu_dim for activations phi[k * stride], summed in the column kernel's order (ascending k),
+  // so a mean at one phase has the bits of the tabulated means there.
+  double mean_along(const double* phi, Eigen::Index stride, int dim) const {
+    const Eigen::Index offset = static_cast<Eigen::Index>(dim) * basis_.n;
+    double acc = 0.0;
+    for (int k = 0; k < basis_.n; ++k) acc = acc + phi[k * stride] * mean_[offset + k];
+    return acc;
+  }
+  // The mean of every dimension at row `row` of a table of activations (phases x n).
+  Eigen::VectorXd mean_at_row(const Eigen::MatrixXd& table, Eigen::Index row) const;
   // Mean and the given covariance entries (only variances when `diagonal_only`) at activations phi.
   void marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
-                     Gaussian& g, Eigen::VectorXd& work) const;
+                     Gaussian& g) const;
   // Sigma' and its factors for a point on p's dimensions at activations phi; an empty
   // `conditioned` when the innovation covariance does not factorise even with jitter.
   CovarianceUpdate covariance_update(const Point& p, const Eigen::VectorXd& phi) const;
-  // reach at every most-likely-phase grid point at once, from the tabulated activations.
-  std::vector<Reach> reach_on_grid(const Point& p, const ReachOptions& options) const;
+  // The first most-likely-phase grid point with the smallest distance (phase set), all grid points
+  // computed at once from the tabulated activations and variances.
+  Reach best_on_grid(const Point& p, const ReachOptions& options) const;
 
   GaussianBasis basis_;
   std::shared_ptr<const BasisTables> tables_;  // immutable after construction; shared

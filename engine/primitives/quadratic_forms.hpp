@@ -30,4 +30,19 @@ inline double quadratic_form(const double* phi, Eigen::Index stride,
   return q;
 }
 
+// phi^T c phi for a general (cross-covariance) n x n block `c`: sum over l of phi_l (sum over k of
+// phi_k c_kl), both in ascending order. One order for every caller, so a cross-covariance at a grid
+// phase and at the same phase computed alone agree to the bit.
+inline double bilinear_form(const double* phi, Eigen::Index stride,
+                            const Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>& c) {
+  const Eigen::Index n = c.rows();
+  double q = 0.0;
+  for (Eigen::Index l = 0; l < n; ++l) {
+    double t = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) t = t + phi[k * stride] * c(k, l);
+    q = q + phi[l * stride] * t;
+  }
+  return q;
+}
+
 }  // namespace mpseq::primitives

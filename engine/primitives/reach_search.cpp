@@ -10,14 +10,12 @@ namespace mpseq::primitives {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPhaseTolerance = 1e-7;  // far below any phase difference that matters to a robot
+}  // namespace
 
-// |diff| / sigma, with a zero-variance dimension at distance 0 when hit exactly and infinite otherwise.
-double standardised(double diff, double variance) {
+double standardised_distance(double diff, double variance) {
   if (variance > 0.0) return std::abs(diff) / std::sqrt(variance);
   return diff == 0.0 ? 0.0 : kInf;
 }
-}  // namespace
 
 Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
                     const ReachOptions& options) {
@@ -30,7 +28,7 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
   // The worst dimension is reported for both metrics: it says which coordinate is furthest out.
   double worst = -1.0;
   for (Eigen::Index i = 0; i < m; ++i) {
-    const double zi = standardised(p.values[i] - mean[i], cov(i, i));
+    const double zi = standardised_distance(p.values[i] - mean[i], cov(i, i));
     if (zi > worst) {
       worst = zi;
       r.worst_dim = p.dims[static_cast<std::size_t>(i)];
@@ -65,26 +63,20 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
 }
 
 Reach most_likely_phase(const std::function<Reach(double)>& at) {
-  std::vector<Reach> grid(kPhaseGridPoints);
+  Reach best;
   for (int i = 0; i < kPhaseGridPoints; ++i) {
     const double z = static_cast<double>(i) / (kPhaseGridPoints - 1);
-    grid[static_cast<std::size_t>(i)] = at(z);
-    grid[static_cast<std::size_t>(i)].phase = z;
+    Reach r = at(z);
+    r.phase = z;
+    if (i == 0 || r.distance < best.distance) best = r;
   }
-  return most_likely_phase(grid, at);
+  return most_likely_phase(best, at);
 }
 
-Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reach(double)>& at) {
-  int best = 0;
-  Reach best_reach = grid[0];
-  for (int i = 1; i < kPhaseGridPoints; ++i) {
-    const Reach& r = grid[static_cast<std::size_t>(i)];
-    if (r.distance < best_reach.distance) {
-      best = i;
-      best_reach = r;
-    }
-  }
+Reach most_likely_phase(const Reach& best_on_grid, const std::function<Reach(double)>& at) {
+  Reach best_reach = best_on_grid;
   if (!std::isfinite(best_reach.distance)) return best_reach;
+  const int best = static_cast<int>(std::lround(best_reach.phase * (kPhaseGridPoints - 1)));
   // Brent's minimisation (golden sections with parabolic steps where the distance is smooth) in
   // the bracket around the best grid point, started from that point: a smooth minimum takes a
   // handful of evaluations, a kink (a dimension's mean crossing the point) falls back on golden

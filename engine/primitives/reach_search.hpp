@@ -19,12 +19,20 @@ inline constexpr int kPhaseGridPoints = 101;
 Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
                     const ReachOptions& options);
 
+// How finely the most likely phase is located: a thousandth of a grid step, far below any phase
+// difference that matters to a robot (1e-5 of a 10 s movement is 0.1 ms).
+inline constexpr double kPhaseTolerance = 1e-5;
+
+// |diff| / sigma, with a zero-variance dimension at distance 0 when hit exactly and infinite otherwise.
+double standardised_distance(double diff, double variance);
+
 // The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then Brent's
-// refinement (golden sections and parabolic steps) to 1e-7 in the bracket around the best grid
-// point. The returned Reach carries that phase.
+// refinement (golden sections and parabolic steps) to kPhaseTolerance in the bracket around the
+// first best grid point. The returned Reach carries that phase.
 Reach most_likely_phase(const std::function<Reach(double)>& at);
-// The same with the grid already evaluated: grid[i] is at(i / (kPhaseGridPoints - 1)), phase set.
-Reach most_likely_phase(const std::vector<Reach>& grid, const std::function<Reach(double)>& at);
+// The same with the grid already searched: `best_on_grid` is the first grid point with the
+// smallest distance, its phase i / (kPhaseGridPoints - 1).
+Reach most_likely_phase(const Reach& best_on_grid, const std::function<Reach(double)>& at);
 
 // True when every given dimension is a valid index below `dims`, ascending, and the values finite.
 bool point_is_valid(const Point& p, int dims);

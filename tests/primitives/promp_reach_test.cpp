@@ -107,8 +107,8 @@ TEST(ProMPReach, RefinementFindsSmoothAndKinkedMinimaToTheTolerance) {
     bool kink;
     int max_refinements;
   };
-  for (const Case c : {Case{0.312345678, false, 12}, Case{0.6789012, true, 60}, Case{0.0, false, 60},
-                       Case{1.0, true, 60}}) {
+  for (const Case c : {Case{0.312345678, false, 8}, Case{0.6789012, true, 16}, Case{0.0, false, 8},
+                       Case{1.0, true, 12}}) {
     int calls = 0;
     auto at = [&](double z) {
       ++calls;
@@ -117,7 +117,7 @@ TEST(ProMPReach, RefinementFindsSmoothAndKinkedMinimaToTheTolerance) {
       return r;
     };
     const Reach r = most_likely_phase(at);
-    EXPECT_NEAR(r.phase, c.minimum, 1e-7) << c.minimum;
+    EXPECT_NEAR(r.phase, c.minimum, kPhaseTolerance) << c.minimum;
     EXPECT_DOUBLE_EQ(r.distance, at(r.phase).distance) << "the distance belongs to the phase";
     EXPECT_LE(calls - 1 - kPhaseGridPoints, c.max_refinements) << c.minimum;
   }

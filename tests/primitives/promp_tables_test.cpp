@@ -10,6 +10,7 @@
 #include "engine/primitives/promp.hpp"
 #include "engine/primitives/column_combination.hpp"
 #include "engine/primitives/quadratic_forms.hpp"
+#include "engine/primitives/reach_search.hpp"
 #include "engine/primitives/vector_path.hpp"
 #include "tests/primitives/fixtures.hpp"
 
@@ -60,6 +61,33 @@ TEST(ProMPTables, GridSearchAgreesWithReachAtTheFoundPhase) {
       EXPECT_NEAR(best.distance, again.distance, 1e-9 * std::max(1.0, best.distance));
       for (int i = 0; i <= 100; ++i)
         EXPECT_GE(promp->reach(p, i / 100.0, options).distance, best.distance - 1e-9);
+    }
+  }
+}
+
+// The grid read from the tables (means by the column kernel, variances from the covariance's cache)
+// finds what evaluating the primitive at each phase one by one finds: the same phase, distance,
+// verdict and worst dimension, for both metrics, several points and a primitive that has been
+// conditioned (so its tables are built fresh).
+TEST(ProMPReach, TabulatedGridAgreesWithReachPhaseByPhase) {
+  Random rng(31);
+  const auto prior = random_promp(rng, 3, 10, 1e-3);
+  auto conditioned = prior->condition_promp(make_point({0, 2}, {0.1, -0.2}), 0.4);
+  ASSERT_TRUE(conditioned);
+  for (const auto& promp : {prior, conditioned.value()}) {
+    for (const Point& p : {make_point({0, 1, 2}, {0.2, -0.4, 0.1}), make_point({1}, {0.5}),
+                           make_point({0, 2}, {-0.3, 0.3})}) {
+      for (Metric metric : {Metric::per_dimension, Metric::mahalanobis}) {
+        const ReachOptions options{2.0, metric};
+        const Reach tabulated = promp->reach(p, std::nullopt, options);
+        const Reach one_by_one =
+            most_likely_phase([&](double z) { return promp->reach(p, z, options); });
+        SCOPED_TRACE(::testing::Message() << "mahalanobis " << (metric == Metric::mahalanobis) << " dims " << p.size());
+        EXPECT_EQ(tabulated.phase, one_by_one.phase);
+        EXPECT_EQ(tabulated.distance, one_by_one.distance);
+        EXPECT_EQ(tabulated.reachable, one_by_one.reachable);
+        EXPECT_EQ(tabulated.worst_dim, one_by_one.worst_dim);
+      }
     }
   }
 }
