@@ -28,30 +28,32 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   primitives::PrimitivePtr current = model.primitive;
 
   // 1. Start where the previous primitive ended, so the sequence has no jump in state space.
-  if (state.transition.size() > 0) {
-    const primitives::Reach r = current->reach(state.transition, 0.0, reach);
+  const auto start = state.transition;  // kept alive: state.transition is replaced at the end
+  const primitives::Point& transition = *start;
+  if (transition.size() > 0) {
+    const primitives::Reach r = current->reach(transition, 0.0, reach);
     if (!r.reachable) {
       outcome.failure.assertion = Failure::Assertion::reachable_transition;
-      outcome.failure.point = state.transition;
+      outcome.failure.point = transition;
       outcome.failure.reach = r;
       return outcome;
     }
     if (request.options.condition_on_transition &&
-        !condition_on(current, state.transition, 0.0, run, outcome))
+        !condition_on(current, transition, 0.0, run, outcome))
       return outcome;
   }
 
   // 2. Every keyword consumes the first point left under its key.
   std::vector<Consumed> consumed;
   for (int key : model.keys) {
-    if (key < 0 || state.targets_used[static_cast<std::size_t>(key)] >=
+    if (key < 0 || state.targets_consumed(static_cast<std::size_t>(key)) >=
                        request.targets[static_cast<std::size_t>(key)].points.size()) {
       outcome.failure.assertion = Failure::Assertion::target_present;
       outcome.failure.key = key;
       return outcome;
     }
     const auto& list = request.targets[static_cast<std::size_t>(key)];
-    const std::uint32_t index = state.targets_used[static_cast<std::size_t>(key)];
+    const std::uint32_t index = state.targets_consumed(static_cast<std::size_t>(key));
     const Target& target = list.points[index];
     const primitives::Reach r = current->reach(target.point, std::nullopt, reach);
     if (!r.reachable) {
@@ -69,7 +71,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
     }
     consumed.push_back(
         Consumed{Consumed::Kind::target, list.key, target.label, index, target.point, r.phase, r.distance});
-    ++state.targets_used[static_cast<std::size_t>(key)];
+    state.consume_target(static_cast<std::size_t>(key));
   }
 
   // 3. The first via-point is optional: passed when reachable, else left for a later primitive.
@@ -95,7 +97,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   run.step.end = current->endpoint();
   run.step.consumed = std::move(consumed);
   run.step.conditioned = current;
-  state.transition = full_point(run.step.end);
+  state.transition = std::make_shared<const primitives::Point>(full_point(run.step.end));
   outcome.ok = true;
   return outcome;
 }

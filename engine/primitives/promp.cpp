@@ -284,7 +284,9 @@ Trajectory ProMP::trajectory(int samples) const {
   const int n = basis_.n;
   const auto table = tables_->evenly_spaced(samples);
   const Eigen::MatrixXd& phi = *table;
-  for (int s = 0; s < samples; ++s) t.phase.push_back(samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1));
+  t.phase.resize(static_cast<std::size_t>(samples));
+  for (int s = 0; s < samples; ++s)
+    t.phase[static_cast<std::size_t>(s)] = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
   // Per dimension: the means Phi mu_i and the variances diag(Phi Sigma_ii Phi^T), as products.
   const auto var = cov_->variances(*tables_, samples, dims_);
   for (int i = 0; i < dims_; ++i) {
