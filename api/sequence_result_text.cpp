@@ -225,7 +225,7 @@ class ResultWriter {
     }
     w_.end_object();
     w_.key("transition");
-    partial_point(s.transition);
+    partial_point(*s.transition);
     w_.key("viapoints");
     w_.value(s.viapoints_left);
     w_.end_object();

@@ -17,7 +17,7 @@ void AttributeState::consume_target(std::size_t key) {
 
 AttributeSummary AttributeState::summary(const Request& request) const {
   AttributeSummary s;
-  s.transition = *transition;
+  s.transition = transition;
   s.viapoints_left = static_cast<std::uint32_t>(request.viapoints.size()) - viapoints_used;
   s.targets_left.resize(request.targets.size());
   for (std::size_t i = 0; i < request.targets.size(); ++i)

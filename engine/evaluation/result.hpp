@@ -2,6 +2,7 @@
 // What an evaluation answers (API.md "Sequence response"), in engine terms: the sequences with
 // their steps and parse trees, or why there is none.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +46,9 @@ struct Step {
 
 // The attribute values at a parse-tree node, as counts of what is left.
 struct AttributeSummary {
-  primitives::Point transition;  // the request's (partial) point, or a full state
+  // The request's (partial) point, or a full state; never null. Shared with the search's states
+  // (it is immutable): a tree has two summaries per node.
+  std::shared_ptr<const primitives::Point> transition = primitives::no_point();
   std::uint32_t viapoints_left = 0;
   std::vector<std::uint32_t> targets_left;  // per Request::targets entry, same order
 };

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <unordered_map>
 #include <utility>
 
 namespace mpseq::evaluation {
@@ -330,7 +329,9 @@ Sequence Search::extract(const Partial& p) const {
   std::reverse(chain.begin(), chain.end());
 
   Sequence seq;
-  std::unordered_map<std::uint32_t, std::uint32_t> node_of;  // enter event -> tree index
+  seq.tree.reserve(chain.size());
+  // Enter event -> tree index, for the events on this chain (one lookup table, not a node per entry).
+  std::vector<std::uint32_t> node_of(events_.size(), kNone);
   auto attach = [&](std::uint32_t parent_event, std::uint32_t index) {
     if (parent_event != kNone) seq.tree[node_of.at(parent_event)].children.push_back(index);
   };

@@ -8,6 +8,10 @@ namespace mpseq::primitives {
 inline constexpr int kMaxBasisFunctions = 200;  // per dimension; documented limit
 inline constexpr double kDefaultOverlap = 0.7;
 
+// The activations at one phase, kept on the stack (n <= kMaxBasisFunctions): the reach search and
+// conditioning compute one per step and would otherwise allocate each time.
+using Activations = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBasisFunctions, 1>;
+
 struct GaussianBasis {
   int n = 10;
   double overlap = kDefaultOverlap;  // in (0, 1)

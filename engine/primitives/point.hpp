@@ -1,6 +1,7 @@
 #pragma once
 // A point in a library's state space that may give only some dimensions (a stone position has
 // no gripper value). Dimensions are indices into the library's `dims`, strictly increasing.
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -15,6 +16,13 @@ struct Point {
 
   std::size_t size() const { return dims.size(); }
 };
+
+// One shared point without dimensions (anywhere): the default of shared-point fields, so they are
+// never null and defaulting one allocates nothing.
+inline const std::shared_ptr<const Point>& no_point() {
+  static const std::shared_ptr<const Point> empty = std::make_shared<const Point>();
+  return empty;
+}
 
 // A Gaussian over the full state (all dimensions).
 struct Gaussian {

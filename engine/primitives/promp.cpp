@@ -14,6 +14,24 @@
 
 namespace mpseq::primitives {
 
+template <class MeanAndVariance>
+Reach ProMP::per_dimension_reach(const Point& p, double k_sigma, MeanAndVariance&& mean_and_variance) {
+  Reach r;
+  const Eigen::Index m = static_cast<Eigen::Index>(p.size());
+  double worst = m == 0 ? 0.0 : -1.0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const auto [mean, variance] = mean_and_variance(j);
+    const double zj = standardised_distance(p.values[j] - mean, variance);
+    if (zj > worst) {
+      worst = zj;
+      r.worst_dim = p.dims[static_cast<std::size_t>(j)];
+    }
+  }
+  r.distance = worst;
+  r.reachable = m == 0 || worst <= k_sigma;
+  return r;
+}
+
 ProMP::ProMP(GaussianBasis basis, int dims, Eigen::VectorXd mean, Eigen::MatrixXd cov, Eigen::VectorXd noise)
     : ProMP(std::make_shared<const BasisTables>(basis), dims, std::move(mean), std::move(cov), std::move(noise)) {}
 
@@ -63,7 +81,7 @@ Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
 }
 
 Gaussian ProMP::marginal(const std::vector<int>& given, double phase, bool diagonal_only) const {
-  Eigen::VectorXd phi(basis_.n);
+  Activations phi(basis_.n);
   tables_->activations(phase, phi);
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
@@ -71,7 +89,7 @@ Gaussian ProMP::marginal(const std::vector<int>& given, double phase, bool diago
   return g;
 }
 
-void ProMP::marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
+void ProMP::marginal_into(const std::vector<int>& given, const Activations& phi, bool diagonal_only,
                           Gaussian& g) const {
   const int n = basis_.n;
   const Eigen::Index m = static_cast<Eigen::Index>(given.size());
@@ -113,22 +131,14 @@ Reach ProMP::best_on_grid(const Point& p, const ReachOptions& options) const {
     }
   };
   if (diagonal_only) {
-    // distance_from's per-dimension metric written over the table, so nothing is copied per phase.
-    for (Eigen::Index i = 0; i < grid.rows(); ++i) {
-      Reach r;
-      double worst = m == 0 ? 0.0 : -1.0;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const int dj = p.dims[static_cast<std::size_t>(j)];
-        const double zi = standardised_distance(p.values[j] - means(i, j), (*grid_variances)(i, dj) + noise_[dj]);
-        if (zi > worst) {
-          worst = zi;
-          r.worst_dim = dj;
-        }
-      }
-      r.distance = worst;
-      r.reachable = m == 0 || worst <= options.k_sigma;
-      offer(r, i);
-    }
+    // distance_from's per-dimension metric read off the tables, so nothing is copied per phase.
+    for (Eigen::Index i = 0; i < grid.rows(); ++i)
+      offer(per_dimension_reach(p, options.k_sigma,
+                                [&](Eigen::Index j) {
+                                  const int dj = p.dims[static_cast<std::size_t>(j)];
+                                  return std::pair{means(i, j), (*grid_variances)(i, dj) + noise_[dj]};
+                                }),
+            i);
     return best;
   }
   // The cross-covariances by the same form a single phase uses (Mahalanobis only reads them).
@@ -162,13 +172,29 @@ Reach ProMP::reach(const Point& p, std::optional<double> phase, const ReachOptio
     bad.phase = phase.value_or(0.0);
     return bad;
   }
-  const bool diagonal_only = options.metric == Metric::per_dimension;  // variances are all it reads
+  const int n = basis_.n;
+  Activations phi(n);
+  if (options.metric == Metric::per_dimension) {
+    // Variances are all this metric reads: no marginal covariance is built.
+    auto at = [&](double z) {
+      tables_->activations(z, phi);
+      Reach r = per_dimension_reach(p, options.k_sigma, [&](Eigen::Index j) {
+        const int dj = p.dims[static_cast<std::size_t>(j)];
+        const Eigen::Index oj = static_cast<Eigen::Index>(dj) * n;
+        return std::pair{mean_along(phi.data(), 1, dj),
+                         quadratic_form(phi.data(), 1, cov().block(oj, oj, n, n)) + noise_[dj]};
+      });
+      r.phase = z;
+      return r;
+    };
+    if (phase) return at(std::clamp(*phase, 0.0, 1.0));
+    return most_likely_phase(best_on_grid(p, options), at);
+  }
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   Gaussian g{Eigen::VectorXd(m), Eigen::MatrixXd::Zero(m, m)};
-  Eigen::VectorXd phi(basis_.n);
   auto at = [&](double z) {
     tables_->activations(z, phi);
-    marginal_into(p.dims, phi, diagonal_only, g);
+    marginal_into(p.dims, phi, false, g);
     Reach r = distance_from(p, g.mean, g.cov, options);
     r.phase = z;
     return r;
@@ -183,7 +209,7 @@ Expected<std::shared_ptr<const Primitive>> ProMP::condition(const Point& p, doub
   return std::shared_ptr<const Primitive>(std::move(conditioned).value());
 }
 
-CovarianceUpdate ProMP::covariance_update(const Point& p, const Eigen::VectorXd& phi) const {
+CovarianceUpdate ProMP::covariance_update(const Point& p, const Activations& phi) const {
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   const int n = basis_.n;
   const Eigen::MatrixXd& sigma = cov();
@@ -243,7 +269,7 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   if (m == 0) return std::make_shared<const ProMP>(*this);
   const int n = basis_.n;
-  Eigen::VectorXd phi(n);
+  Activations phi(n);
   tables_->activations(phase, phi);
 
   // A full point at phase 0 with the primitive's own noise (how an evaluation starts every step)

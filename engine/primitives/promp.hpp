@@ -66,12 +66,16 @@ class ProMP final : public Primitive {
   }
   // The mean of every dimension at row `row` of a table of activations (phases x n).
   Eigen::VectorXd mean_at_row(const Eigen::MatrixXd& table, Eigen::Index row) const;
+  // The per-dimension distance of p at one phase: mean_and_variance(j) gives dimension j's (of p's
+  // list) mean and variance including noise. What distance_from computes for that metric.
+  template <class MeanAndVariance>
+  static Reach per_dimension_reach(const Point& p, double k_sigma, MeanAndVariance&& mean_and_variance);
   // Mean and the given covariance entries (only variances when `diagonal_only`) at activations phi.
-  void marginal_into(const std::vector<int>& given, const Eigen::VectorXd& phi, bool diagonal_only,
+  void marginal_into(const std::vector<int>& given, const Activations& phi, bool diagonal_only,
                      Gaussian& g) const;
   // Sigma' and its factors for a point on p's dimensions at activations phi; an empty
   // `conditioned` when the innovation covariance does not factorise even with jitter.
-  CovarianceUpdate covariance_update(const Point& p, const Eigen::VectorXd& phi) const;
+  CovarianceUpdate covariance_update(const Point& p, const Activations& phi) const;
   // The first most-likely-phase grid point with the smallest distance (phase set), all grid points
   // computed at once from the tabulated activations and variances.
   Reach best_on_grid(const Point& p, const ReachOptions& options) const;

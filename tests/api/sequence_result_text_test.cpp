@@ -46,7 +46,7 @@ json attributes_to_json(const evaluation::AttributeSummary& s, const SequenceJob
   json targets = json::object();
   for (std::size_t i = 0; i < s.targets_left.size(); ++i)
     targets[job.request.targets[i].key] = s.targets_left[i];
-  return {{"transition", partial_point_to_json(s.transition, job.library->dims)},
+  return {{"transition", partial_point_to_json(*s.transition, job.library->dims)},
           {"viapoints", s.viapoints_left},
           {"targets", std::move(targets)}};
 }

@@ -117,7 +117,7 @@ TEST(PickAndPlaceTree, RecordsAttributesInAndOutAtEveryNode) {
   EXPECT_EQ(tree[2].step, 0);
   EXPECT_EQ(tree[8].step, 4);
   // A nonterminal's out-transition is that of its last symbol; MOVE's is home's end.
-  EXPECT_LT((tree[1].out.transition.values - result->sequences[0].steps[4].end).norm(), 1e-12);
+  EXPECT_LT((tree[1].out.transition->values - result->sequences[0].steps[4].end).norm(), 1e-12);
   EXPECT_DOUBLE_EQ(tree[1].p, 0.60);
   EXPECT_EQ(grammar->rule(*tree[1].rule).alternative, 1u);
 }
