@@ -12,10 +12,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-double standardised_distance(double diff, double variance) {
-  if (variance > 0.0) return std::abs(diff) / std::sqrt(variance);
-  return diff == 0.0 ? 0.0 : kInf;
-}
 
 Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
                     const ReachOptions& options) {

@@ -1,7 +1,9 @@
 #pragma once
 // Reachability arithmetic shared by the representations: the distance of a point from a Gaussian
 // over its given dimensions, and the search for the phase where that distance is smallest.
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,7 +26,11 @@ Reach distance_from(const Point& p, const Eigen::VectorXd& mean, const Eigen::Ma
 inline constexpr double kPhaseTolerance = 1e-5;
 
 // |diff| / sigma, with a zero-variance dimension at distance 0 when hit exactly and infinite otherwise.
-double standardised_distance(double diff, double variance);
+// Inline: the grid search calls it for every phase and dimension.
+inline double standardised_distance(double diff, double variance) {
+  if (variance > 0.0) return std::abs(diff) / std::sqrt(variance);
+  return diff == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+}
 
 // The phase in [0, 1] minimising `at(phase).distance`: a grid of kPhaseGridPoints, then Brent's
 // refinement (golden sections and parabolic steps) to kPhaseTolerance in the bracket around the
