@@ -30,6 +30,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # Every dependency comes from Debian's packages.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 

@@ -2,6 +2,8 @@
 mpseq_module(mpseq_api ${CMAKE_CURRENT_SOURCE_DIR})
 mpseq_link(mpseq_api mpseq_engine nlohmann_json::nlohmann_json)
 mpseq_include(mpseq_api ${VALIJSON_INCLUDE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# fmt's dragonbox writes the digits of JSON numbers (api/json_writer.cpp).
+target_link_libraries(mpseq_api PRIVATE fmt::fmt)
 
 # schemas/*.json compiled into the binary (api/schema_registry.hpp) by schemas/embed.cmake.
 file(GLOB mpseq_schema_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/*.json)

@@ -11,7 +11,7 @@ FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      cmake make g++ pkg-config libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev \
+      cmake make g++ pkg-config libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libfmt-dev \
       libvalijson-dev prometheus-cpp-dev libcli11-dev libsqlite3-dev libssl-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src

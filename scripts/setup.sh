@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-PACKAGES=(cmake g++ pkg-config ccache libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
+PACKAGES=(cmake g++ pkg-config ccache libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev libvalijson-dev prometheus-cpp-dev libcli11-dev
           libsqlite3-dev sqlite3 libssl-dev)
 missing=()
