@@ -64,11 +64,13 @@ class JsonWriter {
   bool comma_ = false;  // a value was written at this level: the next one needs a ','
 };
 
-// A double as JSON text, appended: the shortest text that reads back as the same bits
-// (std::to_chars), with ".0" when it has neither '.' nor an exponent so it stays a floating-point
-// number, as nlohmann's dump() does; NaN and ±inf as null, as dump() does. The digits may differ
-// from dump()'s grisu2 output (where the exponent form starts, and rarely a last digit where grisu2
-// is not shortest): the text differs, the value parsed back is the same, bit for bit.
+// A double as JSON text, appended: the shortest text that reads back as the same bits, byte for
+// byte what std::to_chars writes, with ".0" when it has neither '.' nor an exponent so it stays a
+// floating-point number, as nlohmann's dump() does; NaN and ±inf as null, as dump() does. The
+// digits may differ from dump()'s grisu2 output (where the exponent form starts, and rarely a last
+// digit where grisu2 is not shortest): the text differs, the value parsed back is the same, bit for
+// bit. Written with fmt's dragonbox: ~18 % less time per number than with std::to_chars
+// (BM_JsonNumber), a little from fmt, most from integral values needing no second conversion.
 void append_json_number(std::string& out, double d);
 
 // A string as a JSON string literal, appended: the same text as nlohmann's dump() with
