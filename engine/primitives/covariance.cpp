@@ -6,9 +6,6 @@
 
 #include <Eigen/Cholesky>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #endif
@@ -48,12 +45,13 @@ void symmetrise_from_lower(Eigen::MatrixXd& cov) {
 
 namespace {
 
-// cov(a, c) - sum_k b(a, k) b(c, k), the sum taken in the order k = 0, 1, ... as the SSE2 tiles do,
-// so every entry has the same bits whichever path computed it.
+// cov(a, c) - sum_k b(a, k) b(c, k), accumulated by fused multiply-adds in the order k = 0, 1, ...
+// as the AVX tiles do. A fused multiply-add is correctly rounded wherever it runs (std::fma uses the
+// instruction when the CPU has it), so every entry has the same bits whichever path computed it.
 inline double downdated(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen::Index a,
                         Eigen::Index c) {
   double acc = 0.0;
-  for (Eigen::Index k = 0; k < b.cols(); ++k) acc += b(a, k) * b(c, k);
+  for (Eigen::Index k = 0; k < b.cols(); ++k) acc = std::fma(b(a, k), b(c, k), acc);
   return cov(a, c) - acc;
 }
 
@@ -67,76 +65,11 @@ void downdate_scalar(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, Eigen
     for (Eigen::Index a = j; a < size; ++a) o[j * size + a] = o[a * size + j] = downdated(cov, b, a, j);
 }
 
-#if defined(__SSE2__)
-// The lower triangle in panels of 4 columns; each 4 x 4 tile below the diagonal is written to its
-// place and, transposed, to the mirror place. Diagonal tiles and ragged edges are scalar. Returns
-// the first column it left to the scalar loop.
-Eigen::Index downdate_sse2(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b, double* o) {
-  const Eigen::Index size = cov.rows(), d = b.cols();
-  const double* bd = b.data();
-  const double* cd = cov.data();
-  std::vector<double> panel(static_cast<std::size_t>(8 * d));  // b(j + c, k) twice, a packet each
-  Eigen::Index j = 0;
-  for (; j + 4 <= size; j += 4) {
-    for (Eigen::Index k = 0; k < d; ++k)
-      for (int c = 0; c < 4; ++c)
-        panel[static_cast<std::size_t>(8 * k + 2 * c)] = panel[static_cast<std::size_t>(8 * k + 2 * c + 1)] =
-            b(j + c, k);
-    for (Eigen::Index c = 0; c < 4; ++c)
-      for (Eigen::Index a = j + c; a < j + 4; ++a)
-        o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
-    Eigen::Index i = j + 4;
-    for (; i + 4 <= size; i += 4) {
-      __m128d a00 = _mm_setzero_pd(), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00, a30 = a00,
-              a31 = a00;
-      const double* bi = bd + i;
-      const double* p = panel.data();
-      for (Eigen::Index k = 0; k < d; ++k, bi += size, p += 8) {
-        const __m128d lo = _mm_loadu_pd(bi), hi = _mm_loadu_pd(bi + 2);
-        const __m128d b0 = _mm_loadu_pd(p), b1 = _mm_loadu_pd(p + 2), b2 = _mm_loadu_pd(p + 4),
-                      b3 = _mm_loadu_pd(p + 6);
-        a00 = _mm_add_pd(a00, _mm_mul_pd(lo, b0));
-        a01 = _mm_add_pd(a01, _mm_mul_pd(hi, b0));
-        a10 = _mm_add_pd(a10, _mm_mul_pd(lo, b1));
-        a11 = _mm_add_pd(a11, _mm_mul_pd(hi, b1));
-        a20 = _mm_add_pd(a20, _mm_mul_pd(lo, b2));
-        a21 = _mm_add_pd(a21, _mm_mul_pd(hi, b2));
-        a30 = _mm_add_pd(a30, _mm_mul_pd(lo, b3));
-        a31 = _mm_add_pd(a31, _mm_mul_pd(hi, b3));
-      }
-      const double* ci = cd + j * size + i;
-      __m128d v[4][2] = {
-          {_mm_sub_pd(_mm_loadu_pd(ci), a00), _mm_sub_pd(_mm_loadu_pd(ci + 2), a01)},
-          {_mm_sub_pd(_mm_loadu_pd(ci + size), a10), _mm_sub_pd(_mm_loadu_pd(ci + size + 2), a11)},
-          {_mm_sub_pd(_mm_loadu_pd(ci + 2 * size), a20), _mm_sub_pd(_mm_loadu_pd(ci + 2 * size + 2), a21)},
-          {_mm_sub_pd(_mm_loadu_pd(ci + 3 * size), a30), _mm_sub_pd(_mm_loadu_pd(ci + 3 * size + 2), a31)}};
-      double* oi = o + j * size + i;  // v[c]: rows i..i+3 of column j + c
-      for (int c = 0; c < 4; ++c) {
-        _mm_storeu_pd(oi + c * size, v[c][0]);
-        _mm_storeu_pd(oi + c * size + 2, v[c][1]);
-      }
-      // Mirror: column i + r, rows j..j+3, holds row i + r of the tile.
-      for (int h = 0; h < 2; ++h) {
-        double* r0 = o + (i + 2 * h) * size + j;
-        double* r1 = r0 + size;
-        _mm_storeu_pd(r0, _mm_unpacklo_pd(v[0][h], v[1][h]));
-        _mm_storeu_pd(r0 + 2, _mm_unpacklo_pd(v[2][h], v[3][h]));
-        _mm_storeu_pd(r1, _mm_unpackhi_pd(v[0][h], v[1][h]));
-        _mm_storeu_pd(r1 + 2, _mm_unpackhi_pd(v[2][h], v[3][h]));
-      }
-    }
-    for (; i < size; ++i)
-      for (Eigen::Index c = 0; c < 4; ++c)
-        o[(j + c) * size + i] = o[i * size + j + c] = downdated(cov, b, i, j + c);
-  }
-  return j;
-}
-#endif
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // Stores the 4 x 4 tile whose columns are v0..v3 (rows i..i+3 of columns j..j+3) transposed at its
 // mirror place: column i + r, rows j..j+3.
-__attribute__((target("avx"))) inline void store_mirror(double* o, Eigen::Index size, Eigen::Index i,
+__attribute__((target("avx,fma"))) inline void store_mirror(double* o, Eigen::Index size, Eigen::Index i,
                                                         Eigen::Index j, __m256d v0, __m256d v1, __m256d v2,
                                                         __m256d v3) {
   const __m256d t0 = _mm256_unpacklo_pd(v0, v1), t1 = _mm256_unpackhi_pd(v0, v1);
@@ -147,9 +80,11 @@ __attribute__((target("avx"))) inline void store_mirror(double* o, Eigen::Index 
   _mm256_storeu_pd(o + (i + 3) * size + j, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
-// The SSE2 scheme four lanes wide: panels of 4 columns, tiles of 8 rows (then 4) x 4 columns, the
-// same multiply-then-add per k for every entry. Returns the first column left to the scalar loop.
-__attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
+// The lower triangle in panels of 4 columns, tiles of 8 rows (then 4) x 4 columns, each written to
+// its place and, transposed, to the mirror place while in registers; diagonal tiles and ragged edges
+// are scalar. The same fused multiply-add per k for every entry. Returns the first column left to
+// the scalar loop.
+__attribute__((target("avx,fma"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
                                                          double* o) {
   const Eigen::Index size = cov.rows(), d = b.cols();
   const double* bd = b.data();
@@ -169,14 +104,14 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
         const __m256d lo = _mm256_loadu_pd(bi), hi = _mm256_loadu_pd(bi + 4);
         const __m256d c0 = _mm256_broadcast_sd(bj), c1 = _mm256_broadcast_sd(bj + 1),
                       c2 = _mm256_broadcast_sd(bj + 2), c3 = _mm256_broadcast_sd(bj + 3);
-        a0l = _mm256_add_pd(a0l, _mm256_mul_pd(lo, c0));
-        a0h = _mm256_add_pd(a0h, _mm256_mul_pd(hi, c0));
-        a1l = _mm256_add_pd(a1l, _mm256_mul_pd(lo, c1));
-        a1h = _mm256_add_pd(a1h, _mm256_mul_pd(hi, c1));
-        a2l = _mm256_add_pd(a2l, _mm256_mul_pd(lo, c2));
-        a2h = _mm256_add_pd(a2h, _mm256_mul_pd(hi, c2));
-        a3l = _mm256_add_pd(a3l, _mm256_mul_pd(lo, c3));
-        a3h = _mm256_add_pd(a3h, _mm256_mul_pd(hi, c3));
+        a0l = _mm256_fmadd_pd(lo, c0, a0l);
+        a0h = _mm256_fmadd_pd(hi, c0, a0h);
+        a1l = _mm256_fmadd_pd(lo, c1, a1l);
+        a1h = _mm256_fmadd_pd(hi, c1, a1h);
+        a2l = _mm256_fmadd_pd(lo, c2, a2l);
+        a2h = _mm256_fmadd_pd(hi, c2, a2h);
+        a3l = _mm256_fmadd_pd(lo, c3, a3l);
+        a3h = _mm256_fmadd_pd(hi, c3, a3h);
       }
       const double* ci = cd + j * size + i;
       const __m256d v0l = _mm256_sub_pd(_mm256_loadu_pd(ci), a0l),
@@ -205,10 +140,10 @@ __attribute__((target("avx"))) Eigen::Index downdate_avx(const Eigen::MatrixXd& 
       const double* bj = bd + j;
       for (Eigen::Index k = 0; k < d; ++k, bi += size, bj += size) {
         const __m256d r = _mm256_loadu_pd(bi);
-        a0 = _mm256_add_pd(a0, _mm256_mul_pd(r, _mm256_broadcast_sd(bj)));
-        a1 = _mm256_add_pd(a1, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 1)));
-        a2 = _mm256_add_pd(a2, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 2)));
-        a3 = _mm256_add_pd(a3, _mm256_mul_pd(r, _mm256_broadcast_sd(bj + 3)));
+        a0 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj), a0);
+        a1 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 1), a1);
+        a2 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 2), a2);
+        a3 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 3), a3);
       }
       const double* ci = cd + j * size + i;
       const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(ci), a0),
@@ -239,20 +174,11 @@ Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::
   double* o = out.data();
   Eigen::Index scalar_from = 0;
   if (!vector_path_available(path)) path = VectorPath::scalar;
-  switch (path) {
-    case VectorPath::avx:
+  // The tiles need fused multiply-adds (AVX2-era CPUs have both); SSE2 has none, so it and an AVX
+  // CPU without FMA take the scalar loop, whose std::fma gives the same bits.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-      scalar_from = downdate_avx(cov, b, o);
+  if (path == VectorPath::avx && __builtin_cpu_supports("fma")) scalar_from = downdate_avx(cov, b, o);
 #endif
-      break;
-    case VectorPath::sse2:
-#if defined(__SSE2__)
-      scalar_from = downdate_sse2(cov, b, o);
-#endif
-      break;
-    case VectorPath::scalar:
-      break;
-  }
   downdate_scalar(cov, b, scalar_from, o);
   for (Eigen::Index i = 0; i < size; ++i) {
     if (out(i, i) >= 0.0) continue;

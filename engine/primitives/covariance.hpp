@@ -26,8 +26,9 @@ void symmetrise_from_lower(Eigen::MatrixXd& cov);
 
 // cov - b b^T (b: N x d, d small) for a symmetric `cov`, exactly symmetric, with negative variance
 // repaired as symmetrise_from_lower does. One pass over the lower triangle in column panels: each
-// panel is copied, updated and mirrored while it is in cache, with no packing (d is tiny). Every
-// `path` gives the same bits (a path the CPU lacks falls back on scalar); the default is the widest.
+// panel is copied, updated and mirrored while it is in cache, with no packing (d is tiny). The sums
+// are fused multiply-adds, so every `path` gives the same bits: avx tiles on a CPU with FMA, scalar
+// std::fma otherwise (sse2 runs the scalar loop); the default is the widest.
 Eigen::MatrixXd subtract_outer_product(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& b,
                                        VectorPath path = widest_vector_path());
 

@@ -1,8 +1,10 @@
 #pragma once
-// The instruction set the dense kernels (covariance downdate, quadratic forms) run on. Every path
-// multiplies and adds separately, never fused, and keeps each entry's order of operations, so all
-// paths give the same bits: a wider path only computes more entries at once. Results therefore do
-// not depend on the CPU, only the speed does.
+// The instruction set the dense kernels (covariance downdate, quadratic forms, column
+// combinations) run on. Every path keeps each entry's order of operations, so all paths give the
+// same bits: a wider path only computes more entries at once. The kernels multiply and add
+// separately, except the covariance downdate, which fuses them everywhere (a fused multiply-add is
+// correctly rounded, so std::fma on the scalar path matches the AVX2 instruction). Results therefore
+// do not depend on the CPU, only the speed does.
 namespace mpseq::primitives {
 
 enum class VectorPath { scalar, sse2, avx };
