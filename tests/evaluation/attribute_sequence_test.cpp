@@ -126,7 +126,9 @@ TEST(AttributeSequence, MaxRepetitionsBoundsThePickAndPlaceLoop) {
   ASSERT_FALSE(top->sequences.empty());
   for (std::size_t i = 0; i < top->sequences.size(); ++i) {
     EXPECT_LE(moves(*grammar, top->sequences[i]), 2u);
-    if (i) EXPECT_LE(top->sequences[i].probability, top->sequences[i - 1].probability + 1e-15);
+    if (i) {
+      EXPECT_LE(top->sequences[i].probability, top->sequences[i - 1].probability + 1e-15);
+    }
   }
   EXPECT_EQ(moves(*grammar, top->sequences.front()), 1u);
   EXPECT_EQ(moves(*grammar, top->sequences.back()), 2u);
