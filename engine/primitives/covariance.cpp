@@ -91,9 +91,27 @@ __attribute__((target("avx,fma"))) Eigen::Index downdate_avx(const Eigen::Matrix
   const double* cd = cov.data();
   Eigen::Index j = 0;
   for (; j + 4 <= size; j += 4) {
-    for (Eigen::Index c = 0; c < 4; ++c)
-      for (Eigen::Index a = j + c; a < j + 4; ++a)
-        o[(j + c) * size + a] = o[a * size + j + c] = downdated(cov, b, a, j + c);
+    {
+      // The diagonal tile in vectors too (a scalar std::fma is a library call here): all 4 x 4
+      // entries by the same fused sums, then the lower ones written to both places.
+      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+      const double* bj = bd + j;
+      for (Eigen::Index k = 0; k < d; ++k, bj += size) {
+        const __m256d r = _mm256_loadu_pd(bj);
+        a0 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj), a0);
+        a1 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 1), a1);
+        a2 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 2), a2);
+        a3 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 3), a3);
+      }
+      const double* cj = cd + j * size + j;
+      alignas(32) double tile[4][4];  // tile[c][r]: row j + r of column j + c
+      _mm256_store_pd(tile[0], _mm256_sub_pd(_mm256_loadu_pd(cj), a0));
+      _mm256_store_pd(tile[1], _mm256_sub_pd(_mm256_loadu_pd(cj + size), a1));
+      _mm256_store_pd(tile[2], _mm256_sub_pd(_mm256_loadu_pd(cj + 2 * size), a2));
+      _mm256_store_pd(tile[3], _mm256_sub_pd(_mm256_loadu_pd(cj + 3 * size), a3));
+      for (Eigen::Index c = 0; c < 4; ++c)
+        for (Eigen::Index r = c; r < 4; ++r) o[(j + c) * size + j + r] = o[(j + r) * size + j + c] = tile[c][r];
+    }
     Eigen::Index i = j + 4;
     for (; i + 8 <= size; i += 8) {
       __m256d a0l = _mm256_setzero_pd(), a0h = a0l, a1l = a0l, a1h = a0l, a2l = a0l, a2h = a0l, a3l = a0l,
