@@ -224,11 +224,31 @@ CovarianceUpdate ProMP::covariance_update(const Point& p, const Activations& phi
   Eigen::MatrixXd s(m, m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Index offset = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n;
-    // All m sums of the row at once (each still in the order c = 0, 1, ...): m independent chains
-    // instead of one chain of m n dependent additions.
-    for (Eigen::Index k = 0; k < m; ++k) s(j, k) = 0.0;
-    for (Eigen::Index c = 0; c < n; ++c)
-      for (Eigen::Index k = 0; k < m; ++k) s(j, k) += phi[c] * b(offset + c, k);
+    // Four sums of the row at a time in registers, each in the order c = 0, 1, ... down a contiguous
+    // piece of a column of B: independent chains, no round trip through memory per term.
+    Eigen::Index k = 0;
+    for (; k + 4 <= m; k += 4) {
+      const double* b0 = &b(offset, k);
+      const double* b1 = &b(offset, k + 1);
+      const double* b2 = &b(offset, k + 2);
+      const double* b3 = &b(offset, k + 3);
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        s0 += phi[c] * b0[c];
+        s1 += phi[c] * b1[c];
+        s2 += phi[c] * b2[c];
+        s3 += phi[c] * b3[c];
+      }
+      s(j, k) = s0;
+      s(j, k + 1) = s1;
+      s(j, k + 2) = s2;
+      s(j, k + 3) = s3;
+    }
+    for (; k < m; ++k) {
+      double acc = 0.0;
+      for (Eigen::Index c = 0; c < n; ++c) acc += phi[c] * b(offset + c, k);
+      s(j, k) = acc;
+    }
   }
   s = 0.5 * (s + s.transpose()).eval();
   for (Eigen::Index j = 0; j < m; ++j)
@@ -255,7 +275,7 @@ CovarianceUpdate ProMP::covariance_update(const Point& p, const Activations& phi
   const Eigen::MatrixXd& l = update.l;
   for (Eigen::Index j = 0; j < m; ++j) {
     for (Eigen::Index k = 0; k < j; ++k) b.col(j) -= l(j, k) * b.col(k);
-    b.col(j) /= l(j, j);
+    b.col(j) *= 1.0 / l(j, j);  // one division, not one per row (a divide costs ~10 multiplies here)
   }
   update.conditioned = std::make_shared<const WeightCovariance>(subtract_outer_product(sigma, b));
   return update;
