@@ -80,6 +80,27 @@ __attribute__((target("avx,fma"))) inline void store_mirror(double* o, Eigen::In
   _mm256_storeu_pd(o + (i + 3) * size + j, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
+// v[c] = rows i..i+3 of column j + c of cov - b b^T, each entry's sum fused in the order k = 0, 1, ...
+__attribute__((target("avx,fma"))) inline void downdated_tile4(const double* bd, const double* cd,
+                                                               Eigen::Index size, Eigen::Index d,
+                                                               Eigen::Index i, Eigen::Index j, __m256d v[4]) {
+  __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+  const double* bi = bd + i;
+  const double* bj = bd + j;
+  for (Eigen::Index k = 0; k < d; ++k, bi += size, bj += size) {
+    const __m256d r = _mm256_loadu_pd(bi);
+    a0 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj), a0);
+    a1 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 1), a1);
+    a2 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 2), a2);
+    a3 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 3), a3);
+  }
+  const double* ci = cd + j * size + i;
+  v[0] = _mm256_sub_pd(_mm256_loadu_pd(ci), a0);
+  v[1] = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1);
+  v[2] = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2);
+  v[3] = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size), a3);
+}
+
 // The lower triangle in panels of 4 columns, tiles of 8 rows (then 4) x 4 columns, each written to
 // its place and, transposed, to the mirror place while in registers; diagonal tiles and ragged edges
 // are scalar. The same fused multiply-add per k for every entry. Returns the first column left to
@@ -94,21 +115,10 @@ __attribute__((target("avx,fma"))) Eigen::Index downdate_avx(const Eigen::Matrix
     {
       // The diagonal tile in vectors too (a scalar std::fma is a library call here): all 4 x 4
       // entries by the same fused sums, then the lower ones written to both places.
-      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-      const double* bj = bd + j;
-      for (Eigen::Index k = 0; k < d; ++k, bj += size) {
-        const __m256d r = _mm256_loadu_pd(bj);
-        a0 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj), a0);
-        a1 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 1), a1);
-        a2 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 2), a2);
-        a3 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 3), a3);
-      }
-      const double* cj = cd + j * size + j;
+      __m256d v[4];
+      downdated_tile4(bd, cd, size, d, j, j, v);
       alignas(32) double tile[4][4];  // tile[c][r]: row j + r of column j + c
-      _mm256_store_pd(tile[0], _mm256_sub_pd(_mm256_loadu_pd(cj), a0));
-      _mm256_store_pd(tile[1], _mm256_sub_pd(_mm256_loadu_pd(cj + size), a1));
-      _mm256_store_pd(tile[2], _mm256_sub_pd(_mm256_loadu_pd(cj + 2 * size), a2));
-      _mm256_store_pd(tile[3], _mm256_sub_pd(_mm256_loadu_pd(cj + 3 * size), a3));
+      for (int c = 0; c < 4; ++c) _mm256_store_pd(tile[c], v[c]);
       for (Eigen::Index c = 0; c < 4; ++c)
         for (Eigen::Index r = c; r < 4; ++r) o[(j + c) * size + j + r] = o[(j + r) * size + j + c] = tile[c][r];
     }
@@ -153,27 +163,11 @@ __attribute__((target("avx,fma"))) Eigen::Index downdate_avx(const Eigen::Matrix
       store_mirror(o, size, i + 4, j, v0h, v1h, v2h, v3h);
     }
     for (; i + 4 <= size; i += 4) {
-      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-      const double* bi = bd + i;
-      const double* bj = bd + j;
-      for (Eigen::Index k = 0; k < d; ++k, bi += size, bj += size) {
-        const __m256d r = _mm256_loadu_pd(bi);
-        a0 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj), a0);
-        a1 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 1), a1);
-        a2 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 2), a2);
-        a3 = _mm256_fmadd_pd(r, _mm256_broadcast_sd(bj + 3), a3);
-      }
-      const double* ci = cd + j * size + i;
-      const __m256d v0 = _mm256_sub_pd(_mm256_loadu_pd(ci), a0),
-                    v1 = _mm256_sub_pd(_mm256_loadu_pd(ci + size), a1),
-                    v2 = _mm256_sub_pd(_mm256_loadu_pd(ci + 2 * size), a2),
-                    v3 = _mm256_sub_pd(_mm256_loadu_pd(ci + 3 * size), a3);
+      __m256d v[4];
+      downdated_tile4(bd, cd, size, d, i, j, v);
       double* oi = o + j * size + i;
-      _mm256_storeu_pd(oi, v0);
-      _mm256_storeu_pd(oi + size, v1);
-      _mm256_storeu_pd(oi + 2 * size, v2);
-      _mm256_storeu_pd(oi + 3 * size, v3);
-      store_mirror(o, size, i, j, v0, v1, v2, v3);
+      for (int c = 0; c < 4; ++c) _mm256_storeu_pd(oi + c * size, v[c]);
+      store_mirror(o, size, i, j, v[0], v[1], v[2], v[3]);
     }
     for (; i < size; ++i)
       for (Eigen::Index c = 0; c < 4; ++c)
