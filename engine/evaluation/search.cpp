@@ -333,7 +333,7 @@ Sequence Search::extract(const Partial& p) const {
   // Enter event -> tree index, for the events on this chain (one lookup table, not a node per entry).
   std::vector<std::uint32_t> node_of(events_.size(), kNone);
   auto attach = [&](std::uint32_t parent_event, std::uint32_t index) {
-    if (parent_event != kNone) seq.tree[node_of.at(parent_event)].children.push_back(index);
+    if (parent_event != kNone) seq.tree.at(node_of.at(parent_event)).children.push_back(index);
   };
   for (std::uint32_t e : chain) {
     const Event& ev = events_[e];

@@ -1,6 +1,8 @@
 #include "engine/primitives/basis_tables.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "engine/primitives/reach_search.hpp"
 
@@ -21,7 +23,19 @@ Eigen::MatrixXd evenly_spaced_matrix(const GaussianBasis& basis, int samples) {
 }
 }  // namespace
 
-BasisTables::BasisTables(GaussianBasis basis) : basis_(basis), grid_(evenly_spaced_matrix(basis, kPhaseGridPoints)) {}
+namespace {
+// Every ProMP and DMP is built on tables, and their activations at one phase live in a fixed
+// buffer (Activations): a basis past the documented limit must stop here, not overrun it.
+GaussianBasis checked(GaussianBasis basis) {
+  if (basis.n < 1 || basis.n > kMaxBasisFunctions)
+    throw std::length_error("basis functions per dimension must be between 1 and " +
+                            std::to_string(kMaxBasisFunctions));
+  return basis;
+}
+}  // namespace
+
+BasisTables::BasisTables(GaussianBasis basis)
+    : basis_(checked(basis)), grid_(evenly_spaced_matrix(basis_, kPhaseGridPoints)) {}
 
 std::shared_ptr<const Eigen::MatrixXd> BasisTables::evenly_spaced(int samples) const {
   if (samples == kPhaseGridPoints) return std::shared_ptr<const Eigen::MatrixXd>(std::shared_ptr<void>(), &grid_);

@@ -2,10 +2,12 @@
 // against the plain formulas they replace.
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "engine/primitives/basis_tables.hpp"
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/promp.hpp"
 #include "engine/primitives/column_combination.hpp"
@@ -90,6 +92,15 @@ TEST(ProMPReach, TabulatedGridAgreesWithReachPhaseByPhase) {
       }
     }
   }
+}
+
+// Activations at one phase live in a buffer of kMaxBasisFunctions: tables for a larger (or empty)
+// basis refuse to exist rather than let a trusted constructor overrun it.
+TEST(ProMPTables, BasisPastTheLimitIsRefused) {
+  EXPECT_THROW(BasisTables(GaussianBasis{kMaxBasisFunctions + 1}), std::length_error);
+  EXPECT_THROW(BasisTables(GaussianBasis{0}), std::length_error);
+  const BasisTables widest(GaussianBasis{kMaxBasisFunctions});
+  EXPECT_EQ(widest.grid().cols(), kMaxBasisFunctions);
 }
 
 TEST(CovarianceDowndate, MatchesTheDenseFormulaAndIsExactlySymmetric) {
