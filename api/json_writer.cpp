@@ -1,6 +1,7 @@
 #include "api/json_writer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -19,10 +20,189 @@ namespace mpseq::api {
 // integral one gets this writer's own rule: ".0" after the fixed text, or scientific when that is
 // strictly shorter (as before: to_chars's fixed text and ".0", or its scientific text).
 // tests/api/json_number_test.cpp compares the result with that std::to_chars code.
+//
+// Non-integral values (every trajectory sample) and integral ones below 10^15 skip fmt's layout
+// code (its padding, grouping and locale hooks took more time than the digits): dragonbox's
+// shortest digits are laid out here by the same rule. The digits come from fmt::detail::dragonbox::to_decimal, an
+// exported function of the shared library that fmt 9 and 10 declare alike; other versions take
+// fmt's public "{}" for every number.
+namespace {
+
+#if FMT_VERSION >= 90000 && FMT_VERSION < 110000
+constexpr bool kOwnLayout = true;
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// Writes the two digits of v < 100 at p.
+inline void two_digits(char* p, std::uint32_t v) {
+  std::memcpy(p, kDigitPairs + 2 * v, 2);
+}
+
+// Writes the eight digits of v < 10^8 at p, leading zeros included: two independent halves, so the
+// divisions do not wait on each other.
+inline void eight_digits(char* p, std::uint32_t v) {
+  const std::uint32_t high = v / 10000;
+  const std::uint32_t low = v % 10000;
+  two_digits(p, high / 100);
+  two_digits(p + 2, high % 100);
+  two_digits(p + 4, low / 100);
+  two_digits(p + 6, low % 100);
+}
+
+constexpr std::uint64_t kPowersOfTen[] = {1,
+                                           10,
+                                           100,
+                                           1000,
+                                           10000,
+                                           100000,
+                                           1000000,
+                                           10000000,
+                                           100000000,
+                                           1000000000,
+                                           10000000000,
+                                           100000000000,
+                                           1000000000000,
+                                           10000000000000,
+                                           100000000000000,
+                                           1000000000000000,
+                                           10000000000000000,
+                                           100000000000000000,
+                                           1000000000000000000,
+                                           10000000000000000000U};
+
+// The number of decimal digits of v > 0: log10 from the bit length, then one comparison.
+inline int digit_count(std::uint64_t v) {
+  const int bits = 64 - std::countl_zero(v);
+  const int guess = (bits * 1233) >> 12;  // floor(bits × log10(2)), at most one too small
+  return guess + (v >= kPowersOfTen[guess] ? 1 : 0);
+}
+
+// Writes the n decimal digits of v at p (v < 10^n, n <= 20).
+inline void write_digits(char* p, std::uint64_t v, int n) {
+  char* end = p + n;
+  while (v >= 100000000) {
+    end -= 8;
+    eight_digits(end, static_cast<std::uint32_t>(v % 100000000));
+    v /= 100000000;
+  }
+  auto small = static_cast<std::uint32_t>(v);
+  while (small >= 100) {
+    end -= 2;
+    two_digits(end, small % 100);
+    small /= 100;
+  }
+  if (small >= 10) two_digits(end - 2, small);
+  else end[-1] = static_cast<char>('0' + small);
+}
+
+// "e-05", "e+14", "e-324".
+inline char* write_exponent(char* o, char sign, int magnitude) {
+  o[0] = 'e';
+  o[1] = sign;
+  o += 2;
+  if (magnitude >= 100) *o++ = static_cast<char>('0' + magnitude / 100);
+  two_digits(o, static_cast<std::uint32_t>(magnitude % 100));
+  return o + 2;
+}
+
+// d.ddd from the n digits v (n >= 1): the first digit, and the point only when more follow.
+inline char* write_mantissa(char* o, std::uint64_t v, int n) {
+  write_digits(o + 1, v, n);
+  o[0] = o[1];
+  if (n == 1) return o + 1;
+  o[1] = '.';
+  return o + n + 1;
+}
+
+// A finite, non-zero, non-integral magnitude a, with to_chars's choice of fixed or scientific
+// (see above: fixed for E >= 0, and for E >= -4 unless n = 1 at E = -4).
+void append_non_integral(std::string& out, bool negative, double a) {
+  auto decimal = fmt::detail::dragonbox::to_decimal(a);
+  std::uint64_t significand = decimal.significand;
+  int exponent = decimal.exponent;
+  while (significand % 10 == 0) {  // dragonbox removes them already; kept cheap and certain
+    significand /= 10;
+    ++exponent;
+  }
+  const int n = digit_count(significand);
+  const int e = n - 1 + exponent;  // d.ddd × 10^e
+
+  char text[48];  // the longest is "-1.2345678901234567e-308"
+  char* o = text;
+  if (negative) *o++ = '-';
+  if (e >= 0) {  // "12.375": the value is not integral, so digits follow the point (e < 16)
+    write_digits(o + 1, significand, n);
+    for (int i = 0; i <= e; ++i) o[i] = o[i + 1];
+    o[e + 1] = '.';
+    o += n + 1;
+  } else if (e >= -3 || (e == -4 && n > 1)) {  // "0.00012"
+    std::memcpy(o, "0.000", 5);
+    o += 1 - e;
+    write_digits(o, significand, n);
+    o += n;
+  } else {  // "1.2e-05", "5e-324"
+    o = write_mantissa(o, significand, n);
+    o = write_exponent(o, '-', -e);
+  }
+  out.append(text, static_cast<std::size_t>(o - text));
+}
+
+// An integral magnitude v < 10^15: its digits and ".0" ("100.0"), or scientific when strictly
+// shorter ("1e+03", "1.25e+14").
+void append_small_integral(std::string& out, bool negative, std::uint64_t v) {
+  char text[32];
+  char* o = text;
+  if (negative) *o++ = '-';
+  if (v == 0) {
+    std::memcpy(o, "0.0", 3);
+    out.append(text, static_cast<std::size_t>(o + 3 - text));
+    return;
+  }
+  const int length = digit_count(v);
+  int n = length;  // significant digits
+  std::uint64_t significant = v;
+  while (significant % 10 == 0) {
+    significant /= 10;
+    --n;
+  }
+  if (length + 2 <= n + (n > 1 ? 1 : 0) + 4) {
+    write_digits(o, v, length);
+    std::memcpy(o + length, ".0", 2);
+    o += length + 2;
+  } else {
+    o = write_mantissa(o, significant, n);
+    o = write_exponent(o, '+', length - 1);
+  }
+  out.append(text, static_cast<std::size_t>(o - text));
+}
+#else
+constexpr bool kOwnLayout = false;
+void append_non_integral(std::string&, bool, double) {}
+void append_small_integral(std::string&, bool, std::uint64_t) {}
+#endif
+
+}  // namespace
+
 void append_json_number(std::string& out, double d) {
   if (!std::isfinite(d)) {
     out += "null";
     return;
+  }
+  if constexpr (kOwnLayout) {
+    const double magnitude = std::fabs(d);
+    const bool integral =
+        magnitude >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(magnitude)) == magnitude;
+    if (!integral) {
+      append_non_integral(out, std::signbit(d), magnitude);
+      return;
+    }
+    if (magnitude < 1e15) {
+      append_small_integral(out, std::signbit(d), static_cast<std::uint64_t>(magnitude));
+      return;
+    }
   }
   char buf[32];  // fmt's longest: "-1.2345678901234567e-308", "-0.00012345678901234567"
   char* end = fmt::format_to(buf, FMT_COMPILE("{}"), d);
