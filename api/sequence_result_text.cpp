@@ -1,6 +1,7 @@
 #include "api/sequence_result_text.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -126,6 +127,23 @@ class ResultWriter {
     w_.end_array();
   }
 
+  // Every step of a sequence samples its trajectory at the same phases: their text is written once
+  // and repeated, a tenth of a response's numbers.
+  void phases(const std::vector<double>& phase) {
+    const bool same = phase.size() == last_phase_.size() &&
+                      std::equal(phase.begin(), phase.end(), last_phase_.begin(),
+                                 [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); });
+    if (!same) {
+      JsonWriter text(phase.size() * 24 + 2);
+      text.begin_array();
+      for (const double p : phase) text.value(p);
+      text.end_array();
+      last_phase_ = phase;
+      last_phase_text_ = text.take();
+    }
+    w_.raw(last_phase_text_);
+  }
+
   void strings(const std::vector<std::string>& list) {
     w_.begin_array();
     for (const auto& s : list) w_.value(s);
@@ -154,7 +172,7 @@ class ResultWriter {
     w_.key("mean");
     columns(t.mean);
     w_.key("phase");
-    doubles(t.phase.data(), t.phase.size());
+    phases(t.phase);
     w_.key("std");
     columns(t.std);
     w_.end_object();
@@ -449,6 +467,8 @@ class ResultWriter {
   const std::vector<std::string>& dims_;
   std::vector<std::size_t> dim_order_, target_order_;
   std::vector<std::size_t> scratch_, given_;  // reused by the small objects (points, target counts)
+  std::vector<double> last_phase_;             // the phases of the last trajectory written,
+  std::string last_phase_text_;                // and their text
 };
 
 // The text's size, roughly, so the string grows once: trajectories are the bulk (~20 bytes a double).

@@ -440,6 +440,12 @@ TEST(SequenceResultText, EdgeCasesAreTheTreesValue) {
   seq.steps[0].trajectory.std(0, 0) = 1e308;
   seq.steps[0].trajectory.std(1, 0) = 3.0;  // an integer as a double: stays a double
   seq.steps[1].start.conservativeResize(2);  // fewer values than dimensions
+  // Phases are written once and repeated while the steps share them: a step whose phases differ by
+  // one bit, then one with fewer, must get its own.
+  ASSERT_GE(seq.steps.size(), 3u);
+  ASSERT_FALSE(seq.steps[1].trajectory.phase.empty());
+  seq.steps[1].trajectory.phase[1] = std::nextafter(seq.steps[1].trajectory.phase[1], 1.0);
+  seq.steps[2].trajectory.phase.pop_back();
   ASSERT_FALSE(seq.steps[0].consumed.empty());
   auto& c = seq.steps[0].consumed[0];
   c.label = "tab\there \xff\xfe bad UTF-8, \x01 control";
