@@ -47,7 +47,14 @@ class Router {
   const std::vector<Route>& routes() const { return routes_; }
 
  private:
+  // A route's template split once, when added: matching a request splits only its path and
+  // allocates nothing until a route matches (three matches per request, ~25 routes).
+  struct Template {
+    std::vector<std::string> segments;
+    int literals = 0;  // segments without a parameter: the more, the more specific
+  };
   std::vector<Route> routes_;
+  std::vector<Template> templates_;  // templates_[i] is routes_[i]'s
 };
 
 }  // namespace mpseq::server
