@@ -44,8 +44,12 @@ void log_lifecycle(std::string_view msg, const nlohmann::json& fields) {
   write_event(spdlog::level::info, msg, fields);
 }
 
+bool log_enabled(spdlog::level::level_enum level) {
+  return level >= configured_level && configured_level != spdlog::level::off;
+}
+
 void log_event(spdlog::level::level_enum level, std::string_view msg, const nlohmann::json& fields) {
-  if (level < configured_level || configured_level == spdlog::level::off) return;
+  if (!log_enabled(level)) return;
   write_event(level, msg, fields);
 }
 

@@ -17,6 +17,8 @@ void set_log_level(std::string_view level);
 
 // Logs `fields` (an object) with "msg" at `level`.
 void log_event(spdlog::level::level_enum level, std::string_view msg, const nlohmann::json& fields = nlohmann::json::object());
+// Whether log_event writes at this level: a caller on every request checks before it builds fields.
+bool log_enabled(spdlog::level::level_enum level);
 
 // The lifecycle lines (config, listening, ready, draining, stopped) at info whatever the configured
 // level, except "off": supervisors and scripts wait for "ready" even when requests log at warn.

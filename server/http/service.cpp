@@ -481,6 +481,7 @@ void Service::finish(const HttpRequest& req, HttpResponse& res, const std::strin
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   metrics_.observe_request(label, req.method, res.status, seconds);
   const auto level = res.status >= 500 ? spdlog::level::err : spdlog::level::info;
+  if (!log_enabled(level)) return;
   log_event(level, "request",
             {{"request_id", rid},
              {"method", req.method},

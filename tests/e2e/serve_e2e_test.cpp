@@ -549,6 +549,30 @@ TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
   std::filesystem::remove_all(dir);
 }
 
+// One JSON line per request at the default level (info), with its route and status; none at
+// --log-level warn, where the line's fields are not even built (the load runs use warn).
+TEST(ServeLogTest, RequestLinesFollowTheLogLevel) {
+  for (const bool quiet : {false, true}) {
+    const auto dir = make_temp_dir("mpseq-e2e-log");
+    ServerProcess server(dir, quiet ? std::vector<std::string>{"--log-level", "warn"} : std::vector<std::string>{});
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    auto h = c.Get("/healthz");
+    ASSERT_TRUE(h);
+    EXPECT_EQ(h->status, 200);
+    auto missing = c.Get("/v1/grammars/no-such-grammar");
+    ASSERT_TRUE(missing);
+    EXPECT_EQ(missing->status, 404);
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+    const std::string log = server.log();
+    const bool health_line = log.find("\"msg\":\"request\"") != std::string::npos &&
+                             log.find("\"route\":\"/healthz\"") != std::string::npos;
+    const bool missing_line = log.find("\"status\":404") != std::string::npos;
+    EXPECT_EQ(health_line, !quiet) << log;
+    EXPECT_EQ(missing_line, !quiet) << log;
+  }
+}
+
 TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
   const auto dir = make_temp_dir("mpseq-e2e-restart");
   std::string grammar_id, library_id, sequence_url;
