@@ -7,7 +7,8 @@
 #
 # Usage: bench/load.sh [--duration S=10] [--soak S=60] [--connections "1 8 32 64"] [--out FILE]
 #                      [--strict] [-- extra serve args, e.g. --http-threads 128 --threads 2]
-# Environment: MPSEQ_BIN (default build/mpseq). Traffic goes to 127.0.0.1 only; every run is bounded
+# Environment: MPSEQ_BIN (default build/mpseq); WRK_MOVE_OPTIONS, the move requests' "options" (e.g.
+# '{"trajectory_samples": 10}', to measure clients that ask for fewer samples; none by default). Traffic goes to 127.0.0.1 only; every run is bounded
 # by its duration and wrk's 2 s timeout; the server is stopped on exit.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
