@@ -55,10 +55,17 @@ HttpRequest convert(const httplib::Request& req, bool with_body) {
   return out;
 }
 
-void apply(const HttpResponse& from, httplib::Response& to) {
+// The body is moved, not copied (0.11.4's set_content copies; a move's answer is 54 KB): set_content's
+// two steps written out.
+void apply(HttpResponse&& from, httplib::Response& to) {
   to.status = from.status;
   for (const auto& [name, value] : from.headers) to.set_header(name, value);
-  if (!from.body.empty() || !from.content_type.empty()) to.set_content(from.body, from.content_type);
+  if (!from.body.empty() || !from.content_type.empty()) {
+    to.body = std::move(from.body);
+    const auto previous = to.headers.equal_range("Content-Type");
+    to.headers.erase(previous.first, previous.second);
+    to.set_header("Content-Type", from.content_type);
+  }
 }
 
 // A refused request whose body was not read: the bytes left on the connection must never be read
