@@ -3,6 +3,8 @@
 // of a recursive grammar with via-points (it must grow linearly when nothing is backtracked into).
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 #include "api/handler.hpp"
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
+#include "api/tictactoe_handlers.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/promp.hpp"
 #include "tests/support/pick_and_place.hpp"  // the grammar (4) fixture the tests use
@@ -153,6 +156,49 @@ void BM_SequenceHandlerTicTacToe(benchmark::State& state) {
   state.counters["response_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
+// sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
+// Seeds rotate as in bench/wrk/tictactoe_move.lua.
+class ExampleCatalog : public api::Catalog {
+ public:
+  ExampleCatalog() {
+    auto g = api::load_grammar(read_file(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/grammar.txt"));
+    auto l = api::library_from_json(
+        nlohmann::json::parse(read_file(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/library.json")));
+    if (!g || !l) throw std::runtime_error("examples/tictactoe does not load");
+    grammar_ = *g;
+    library_ = *l;
+  }
+  std::shared_ptr<const grammar::Grammar> grammar(std::string_view) const override { return grammar_; }
+  std::shared_ptr<const primitives::Library> library(std::string_view) const override { return library_; }
+
+ private:
+  static std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  std::shared_ptr<const grammar::Grammar> grammar_;
+  std::shared_ptr<const primitives::Library> library_;
+};
+
+void BM_TicTacToeMoveHandler(benchmark::State& state) {
+  const ExampleCatalog catalog;
+  api::Context context{&catalog, nullptr, nullptr};
+  api::Request request;
+  std::size_t bytes = 0;
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    request.body = R"({"board": "X........", "seed": )" + std::to_string(++seed % 64) + "}";
+    auto response = api::handle_tictactoe_move(request, context);
+    if (response.status != 200) state.SkipWithError(response.body.c_str());
+    bytes = response.body.size();
+    benchmark::DoNotOptimize(response);
+  }
+  state.counters["response_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_TicTacToeMoveHandler)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // A line world: `step` moves +1 from wherever it starts (2 dimensions, 10 basis functions), `last`
 // likewise. S -> step S | last, step consumes the waypoint target at its end and passes the
