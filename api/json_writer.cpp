@@ -119,7 +119,7 @@ inline char* write_mantissa(char* o, std::uint64_t v, int n) {
 
 // A finite, non-zero, non-integral magnitude a, with to_chars's choice of fixed or scientific
 // (see above: fixed for E >= 0, and for E >= -4 unless n = 1 at E = -4).
-void append_non_integral(std::string& out, bool negative, double a) {
+char* write_non_integral(char* o, bool negative, double a) {
   auto decimal = fmt::detail::dragonbox::to_decimal(a);
   std::uint64_t significand = decimal.significand;
   int exponent = decimal.exponent;
@@ -130,8 +130,6 @@ void append_non_integral(std::string& out, bool negative, double a) {
   const int n = digit_count(significand);
   const int e = n - 1 + exponent;  // d.ddd × 10^e
 
-  char text[48];  // the longest is "-1.2345678901234567e-308"
-  char* o = text;
   if (negative) *o++ = '-';
   if (e >= 0) {  // "12.375": the value is not integral, so digits follow the point (e < 16)
     write_digits(o + 1, significand, n);
@@ -147,19 +145,16 @@ void append_non_integral(std::string& out, bool negative, double a) {
     o = write_mantissa(o, significand, n);
     o = write_exponent(o, '-', -e);
   }
-  out.append(text, static_cast<std::size_t>(o - text));
+  return o;
 }
 
 // An integral magnitude v < 10^15: its digits and ".0" ("100.0"), or scientific when strictly
 // shorter ("1e+03", "1.25e+14").
-void append_small_integral(std::string& out, bool negative, std::uint64_t v) {
-  char text[32];
-  char* o = text;
+char* write_small_integral(char* o, bool negative, std::uint64_t v) {
   if (negative) *o++ = '-';
   if (v == 0) {
     std::memcpy(o, "0.0", 3);
-    out.append(text, static_cast<std::size_t>(o + 3 - text));
-    return;
+    return o + 3;
   }
   const int length = digit_count(v);
   int n = length;  // significant digits
@@ -176,37 +171,35 @@ void append_small_integral(std::string& out, bool negative, std::uint64_t v) {
     o = write_mantissa(o, significant, n);
     o = write_exponent(o, '+', length - 1);
   }
-  out.append(text, static_cast<std::size_t>(o - text));
+  return o;
 }
 #else
 constexpr bool kOwnLayout = false;
-void append_non_integral(std::string&, bool, double) {}
-void append_small_integral(std::string&, bool, std::uint64_t) {}
+char* write_non_integral(char* o, bool, double) { return o; }
+char* write_small_integral(char* o, bool, std::uint64_t) { return o; }
 #endif
 
 }  // namespace
 
-void append_json_number(std::string& out, double d) {
+char* write_json_number(char* o, double d) {
   if (!std::isfinite(d)) {
-    out += "null";
-    return;
+    std::memcpy(o, "null", 4);
+    return o + 4;
   }
   if constexpr (kOwnLayout) {
     const double magnitude = std::fabs(d);
     const bool integral =
         magnitude >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(magnitude)) == magnitude;
-    if (!integral) {
-      append_non_integral(out, std::signbit(d), magnitude);
-      return;
-    }
-    if (magnitude < 1e15) {
-      append_small_integral(out, std::signbit(d), static_cast<std::uint64_t>(magnitude));
-      return;
-    }
+    if (!integral) return write_non_integral(o, std::signbit(d), magnitude);
+    if (magnitude < 1e15) return write_small_integral(o, std::signbit(d), static_cast<std::uint64_t>(magnitude));
   }
   char buf[32];  // fmt's longest: "-1.2345678901234567e-308", "-0.00012345678901234567"
   char* end = fmt::format_to(buf, FMT_COMPILE("{}"), d);
   char* const s = buf + (buf[0] == '-');  // the magnitude's text
+  const auto copy = [&o](const char* from, std::size_t n) {
+    std::memcpy(o, from, n);
+    o += n;
+  };
   const double a = std::fabs(d);
   const bool integral = a >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(a)) == a;
   if (!integral) {
@@ -214,8 +207,8 @@ void append_json_number(std::string& out, double d) {
       s[0] = s[5];
       end = std::copy_n("e-04", 4, s + 1);
     }
-    out.append(buf, static_cast<std::size_t>(end - buf));
-    return;
+    copy(buf, static_cast<std::size_t>(end - buf));
+    return o;
   }
   // Scientific lengths (without the sign) against the fixed text with ".0".
   const auto scientific_length = [](int n, int e) { return n + (n > 1 ? 1 : 0) + (e >= 100 ? 5 : 4); };
@@ -226,19 +219,18 @@ void append_json_number(std::string& out, double d) {
     while (n > 1 && s[n - 1] == '0') --n;
     const int e = length - 1;
     if (length + 2 <= scientific_length(n, e)) {
-      out.append(buf, static_cast<std::size_t>(end - buf));
-      out += ".0";
-      return;
+      copy(buf, static_cast<std::size_t>(end - buf));
+      copy(".0", 2);
+      return o;
     }
-    out.append(buf, static_cast<std::size_t>(s + 1 - buf));  // "1e+03", "1.25e+15"
+    copy(buf, static_cast<std::size_t>(s + 1 - buf));  // "1e+03", "1.25e+15"
     if (n > 1) {
-      out += '.';
-      out.append(s + 1, static_cast<std::size_t>(n - 1));
+      copy(".", 1);
+      copy(s + 1, static_cast<std::size_t>(n - 1));
     }
-    out += "e+";
-    out += static_cast<char>('0' + e / 10);
-    out += static_cast<char>('0' + e % 10);
-    return;
+    const char exponent[4] = {'e', '+', static_cast<char>('0' + e / 10), static_cast<char>('0' + e % 10)};
+    copy(exponent, 4);
+    return o;
   }
   // fmt wrote scientific ("1.152921504606847e+18"); to_chars's fixed form is the exact integer
   // ("1152921504606846976"), taken with ".0" when no longer than this.
@@ -247,12 +239,34 @@ void append_json_number(std::string& out, double d) {
   int e = 0;
   for (const char* p = mark + 2; p != end; ++p) e = e * 10 + (*p - '0');
   if (e + 1 + 2 <= scientific_length(n, e)) {  // e <= 19: below 10^20
-    char* o = s;
-    o = a < 0x1p64 ? std::to_chars(o, buf + sizeof buf, static_cast<std::uint64_t>(a)).ptr
-                   : std::to_chars(o, buf + sizeof buf, a).ptr;  // exact there too
-    end = std::copy_n(".0", 2, o);
+    char* t = s;
+    t = a < 0x1p64 ? std::to_chars(t, buf + sizeof buf, static_cast<std::uint64_t>(a)).ptr
+                   : std::to_chars(t, buf + sizeof buf, a).ptr;  // exact there too
+    end = std::copy_n(".0", 2, t);
   }
-  out.append(buf, static_cast<std::size_t>(end - buf));
+  copy(buf, static_cast<std::size_t>(end - buf));
+  return o;
+}
+
+void append_json_number(std::string& out, double d) {
+  char text[kJsonNumberRoom];
+  out.append(text, static_cast<std::size_t>(write_json_number(text, d) - text));
+}
+
+void append_json_numbers(std::string& out, const double* values, std::size_t n) {
+  // One resize for the whole array, the text written in place, then cut to its length: no
+  // per-number append (its capacity check and copy were a sixth of a number's cost).
+  const std::size_t start = out.size();
+  out.resize(start + 2 + n * (kJsonNumberRoom + 1));
+  char* const begin = out.data() + start;
+  char* o = begin;
+  *o++ = '[';
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) *o++ = ',';
+    o = write_json_number(o, values[i]);
+  }
+  *o++ = ']';
+  out.resize(start + static_cast<std::size_t>(o - begin));
 }
 
 void append_json_string(std::string& out, std::string_view s) {
@@ -300,6 +314,11 @@ void JsonWriter::value(double d) {
 void JsonWriter::value(std::string_view s) {
   separate();
   append_json_string(out_, s);
+}
+
+void JsonWriter::numbers(const double* values, std::size_t n) {
+  separate();
+  append_json_numbers(out_, values, n);
 }
 
 void JsonWriter::raw(std::string_view text) {

@@ -8,6 +8,7 @@
 // written; callers that must match nlohmann's default std::map write them sorted.
 #include <charconv>
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -39,6 +40,8 @@ class JsonWriter {
     char buf[24];
     out_.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
   }
+  // An array of doubles, [a,b,...], each as append_json_number writes it.
+  void numbers(const double* values, std::size_t n);
   // A complete JSON value already written as text (e.g. by another JsonWriter).
   void raw(std::string_view text);
 
@@ -72,6 +75,13 @@ class JsonWriter {
 // bit. Written with fmt's dragonbox: ~18 % less time per number than with std::to_chars
 // (BM_JsonNumber), a little from fmt, most from integral values needing no second conversion.
 void append_json_number(std::string& out, double d);
+
+// The longest number text write_json_number writes ("-1.2345678901234567e-308" is 24), with room.
+inline constexpr std::size_t kJsonNumberRoom = 32;
+// The same text written at `out`, which has kJsonNumberRoom bytes of room; returns its end.
+char* write_json_number(char* out, double d);
+// An array of doubles appended as "[a,b,...]", each number as append_json_number writes it.
+void append_json_numbers(std::string& out, const double* values, std::size_t n);
 
 // A string as a JSON string literal, appended: the same text as nlohmann's dump() with
 // error_handler_t::replace (escapes as dump() writes them, invalid UTF-8 replaced by U+FFFD).

@@ -121,11 +121,7 @@ class ResultWriter {
     w_.end_object();
   }
 
-  void doubles(const double* v, std::size_t n) {
-    w_.begin_array();
-    for (std::size_t i = 0; i < n; ++i) w_.value(v[i]);
-    w_.end_array();
-  }
+  void doubles(const double* v, std::size_t n) { w_.numbers(v, n); }
 
   // Every step of a sequence samples its trajectory at the same phases: their text is written once
   // and repeated, a tenth of a response's numbers.
@@ -134,12 +130,9 @@ class ResultWriter {
                       std::equal(phase.begin(), phase.end(), last_phase_.begin(),
                                  [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); });
     if (!same) {
-      JsonWriter text(phase.size() * 24 + 2);
-      text.begin_array();
-      for (const double p : phase) text.value(p);
-      text.end_array();
+      last_phase_text_.clear();
+      append_json_numbers(last_phase_text_, phase.data(), phase.size());
       last_phase_ = phase;
-      last_phase_text_ = text.take();
     }
     w_.raw(last_phase_text_);
   }

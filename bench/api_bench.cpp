@@ -38,4 +38,23 @@ void BM_JsonNumber(benchmark::State& state) {
 }
 BENCHMARK(BM_JsonNumber)->Unit(benchmark::kMicrosecond);
 
+// The same numbers as trajectories write them: arrays of 50, each written in place in one piece.
+void BM_JsonNumberArrays(benchmark::State& state) {
+  const std::vector<double> numbers = trajectory_like_numbers();
+  std::string out;
+  out.reserve(numbers.size() * 25);
+  constexpr std::size_t kSamples = 50;
+  for (auto _ : state) {
+    out.clear();
+    for (std::size_t i = 0; i + kSamples <= numbers.size(); i += kSamples)
+      mpseq::api::append_json_numbers(out, numbers.data() + i, kSamples);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_number"] =
+      benchmark::Counter(static_cast<double>(numbers.size() / kSamples * kSamples),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_JsonNumberArrays)->Unit(benchmark::kMicrosecond);
+
 }  // namespace

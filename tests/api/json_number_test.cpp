@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "api/json_writer.hpp"
 #include "engine/core/random.hpp"
@@ -218,6 +219,49 @@ TEST(JsonNumber, Extremes) {
                          std::nextafter(DBL_MIN, 0.0), std::nextafter(DBL_MIN, 1.0)})
     checker.check(d);
   EXPECT_TRUE(checker.result());
+}
+
+// Arrays are written in place in one piece; each number must read as append_json_number writes it
+// alone, whatever its neighbours (lengths from 1 to 24 bytes side by side, non-finite ones).
+TEST(JsonNumber, ArraysAreTheNumbersJoined) {
+  Random rng(17);
+  std::vector<double> values;
+  for (int i = 0; i < 4000; ++i) {
+    switch (i % 8) {
+      case 0: values.push_back(from_bits(rng.next_u64())); break;
+      case 1: values.push_back(std::round(rng.uniform() * 1000)); break;
+      case 2: values.push_back(-1.2345678901234567e-308); break;
+      case 3: values.push_back(std::numeric_limits<double>::quiet_NaN()); break;
+      default: values.push_back(2 * rng.uniform() - 1);
+    }
+  }
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{50}, values.size()}) {
+    std::string want = "prefix[";
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) want += ',';
+      append_json_number(want, values[i]);
+    }
+    want += ']';
+    std::string got = "prefix";
+    append_json_numbers(got, values.data(), n);
+    EXPECT_EQ(got, want) << n << " numbers";
+  }
+}
+
+TEST(JsonNumber, WriterNumbersTakeTheirPlaceAmongValues) {
+  const double v[] = {0.5, -0.0, 1e22, std::numeric_limits<double>::infinity()};
+  JsonWriter w;
+  w.begin_object();
+  w.key("a");
+  w.numbers(v, 4);
+  w.key("b");
+  w.begin_array();
+  w.value(1);
+  w.numbers(v, 0);
+  w.numbers(v, 1);
+  w.end_array();
+  w.end_object();
+  EXPECT_EQ(w.text(), R"({"a":[0.5,-0.0,1e+22,null],"b":[1,[],[0.5]]})");
 }
 
 }  // namespace
