@@ -19,6 +19,8 @@ class JsonWriter {
  public:
   JsonWriter() = default;
   explicit JsonWriter(std::size_t reserve) { out_.reserve(reserve); }
+  // Room for `more` bytes beyond what is written.
+  void reserve(std::size_t more) { out_.reserve(out_.size() + more); }
 
   void begin_object() { open('{'); }
   void end_object() { close('}'); }

@@ -8,8 +8,8 @@
 
 namespace mpseq::api {
 
-SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context,
-                               const std::string& request_id) {
+SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id,
+                               JsonWriter* into) {
   SequenceAnswer answer;
   auto job = sequence_job_from_json(body, context);
   if (!job) {
@@ -24,7 +24,10 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
   }
   answer.ok = true;
   answer.outcome = evaluation::to_string(result->status);
-  answer.result = sequence_result_text(*result, *job);
+  if (into)
+    write_sequence_result(*into, *result, *job);
+  else
+    answer.result = sequence_result_text(*result, *job);
   return answer;
 }
 

@@ -478,11 +478,12 @@ std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) 
 }  // namespace
 
 void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job) {
+  out.reserve(estimated_size(result, job));
   ResultWriter(out, job).result(result);
 }
 
 std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job) {
-  JsonWriter out(estimated_size(result, job));
+  JsonWriter out;
   write_sequence_result(out, result, job);
   return out.take();
 }

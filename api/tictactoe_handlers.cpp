@@ -181,12 +181,9 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
                            {"seed", m.seed}};
   if (!m.options.empty()) sequence_request["options"] = m.options;
 
-  // The sequence request and its answer stay JSON values: no text round trip inside one request.
-  auto sequence = answer_sequence(sequence_request, ctx, request.request_id);
-  if (!sequence.ok) return sequence.problem;
-
-  // Written directly: the sequence is already text. Members in name order, as a json object has them.
-  JsonWriter out(sequence.result.size() + 512);
+  // Members in name order, as a json object has them; the sequence is written in its place by the
+  // sequence writer (no copy of its text). The request stays a JSON value: no text round trip.
+  JsonWriter out(512);
   out.begin_object();
   out.key("board");
   out.value(chosen->after.str());
@@ -195,7 +192,8 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
   out.key("outcome");
   out.value(ttt::to_string(chosen->after.outcome()));
   out.key("sequence");
-  out.raw(sequence.result);
+  auto sequence = answer_sequence(sequence_request, ctx, request.request_id, &out);
+  if (!sequence.ok) return sequence.problem;
   out.key("stone");
   out.value(chosen->stone);
   out.key("stones");

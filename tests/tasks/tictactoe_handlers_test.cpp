@@ -11,6 +11,7 @@
 
 #include "api/grammar_json.hpp"
 #include "api/library_json.hpp"
+#include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
@@ -123,6 +124,45 @@ TEST(TicTacToeHandlers, MoveUsesTheCatalogsGrammarAndLibraryByName) {
   EXPECT_GT(catalog.lookups, 2) << "the handler and the sequence evaluation both asked the catalog";
   // The same move without the catalog (the compiled-in files) gives the same sequence.
   EXPECT_TRUE(json::parse(move(body).body)["sequence"]["sequences"] == answer["sequence"]["sequences"]);
+}
+
+// The move writes its sequence inside its own answer; the text there must be, byte for byte, what
+// POST /v1/sequences answers for the same request (home to the chosen stone and field, one draw).
+TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
+  ExampleCatalog catalog;
+  api::Context ctx;
+  ctx.catalog = &catalog;
+  const Layout layout = standard_layout();
+  for (const std::uint64_t seed : {1u, 2u, 9u}) {
+    const json body = {{"board", "X........"}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+    const auto r = move(body, ctx);
+    ASSERT_EQ(r.status, 200) << r.body;
+    const json answer = json::parse(r.body);
+    const Stone& stone = *layout.stone(answer["stone"].get<std::string>());
+    const auto& field = layout.fields[answer["field"].get<std::size_t>()];
+    const auto point = [](const Location& l) { return json{{"x", l.x}, {"y", l.y}, {"z", l.z}}; };
+    json home = point(layout.home.at);
+    home["gripper"] = layout.home.gripper;
+    const json request = {{"grammar", "tictactoe"},
+                          {"library", "tictactoe"},
+                          {"transition", home},
+                          {"targets",
+                           {{"stone", {{{"point", point(stone.at)}, {"label", stone.label}}}},
+                            {"field", {{{"point", point(field.at)}, {"label", field.label}}}}}},
+                          {"mode", "sample"},
+                          {"n", 1},
+                          {"seed", seed},
+                          {"options", {{"report_elapsed", false}}}};
+    api::Request sequence_request;
+    sequence_request.body = request.dump();
+    const auto alone = api::handle_sequence(sequence_request, ctx);
+    ASSERT_EQ(alone.status, 200) << alone.body;
+    const std::string key = "\"sequence\":";
+    const auto at = r.body.find(key);
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_EQ(r.body.substr(at + key.size(), alone.body.size()), alone.body) << "seed " << seed;
+    EXPECT_EQ(r.body.compare(at + key.size() + alone.body.size(), 9, ",\"stone\":"), 0) << r.body.substr(at, 200);
+  }
 }
 
 TEST(TicTacToeHandlers, EveryStoneCanBeTheOneTaken) {
