@@ -269,16 +269,38 @@ void append_json_numbers(std::string& out, const double* values, std::size_t n) 
   out.resize(start + static_cast<std::size_t>(o - begin));
 }
 
-void append_json_string(std::string& out, std::string_view s) {
-  // Names, labels and keys are plain ASCII nearly always: copied as they are. Anything else (escapes,
-  // UTF-8 to check) goes through nlohmann's own serializer, so the text is exactly dump()'s.
-  bool plain = true;
+namespace {
+
+// Printable ASCII without '"' or '\\': written as it is (names, labels and keys nearly always are).
+bool plain(std::string_view s) {
   for (const char c : s)
-    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
-      plain = false;
-      break;
-    }
-  if (plain) {
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') return false;
+  return true;
+}
+
+// A plain string of at most kShort bytes, with the separator before it and `after` (':' for a key,
+// or nothing) in one append: the separate appends of each piece cost more than the copy.
+constexpr std::size_t kShort = 56;
+void append_short(std::string& out, bool comma, std::string_view s, bool colon) {
+  char text[kShort + 4];
+  char* o = text;
+  *o = ',';
+  o += comma ? 1 : 0;
+  *o++ = '"';
+  std::memcpy(o, s.data(), s.size());
+  o += s.size();
+  *o++ = '"';
+  *o = ':';
+  o += colon ? 1 : 0;
+  out.append(text, static_cast<std::size_t>(o - text));
+}
+
+}  // namespace
+
+void append_json_string(std::string& out, std::string_view s) {
+  // Anything not plain (escapes, UTF-8 to check) goes through nlohmann's own serializer, so the
+  // text is exactly dump()'s.
+  if (plain(s)) {
     out += '"';
     out += s;
     out += '"';
@@ -290,9 +312,13 @@ void append_json_string(std::string& out, std::string_view s) {
 }
 
 void JsonWriter::key(std::string_view name) {
-  separate();
-  append_json_string(out_, name);
-  out_ += ':';
+  if (name.size() <= kShort && plain(name)) {
+    append_short(out_, comma_, name, true);
+  } else {
+    separate();
+    append_json_string(out_, name);
+    out_ += ':';
+  }
   comma_ = false;
 }
 
@@ -312,6 +338,11 @@ void JsonWriter::value(double d) {
 }
 
 void JsonWriter::value(std::string_view s) {
+  if (s.size() <= kShort && plain(s)) {
+    append_short(out_, comma_, s, false);
+    comma_ = true;
+    return;
+  }
   separate();
   append_json_string(out_, s);
 }
