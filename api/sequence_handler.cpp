@@ -34,7 +34,11 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
 Response handle_sequence(const Request& request, const Context& context) {
   auto body = parse_json_body(request.body);
   if (!body) return problem(body.error(), request.request_id);
-  auto answer = answer_sequence(*body, context, request.request_id);
+  return handle_sequence(*body, context, request.request_id);
+}
+
+Response handle_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id) {
+  auto answer = answer_sequence(body, context, request_id);
   if (!answer.ok) return answer.problem;
   auto response = json_response(200, std::move(answer.result));
   response.outcome = std::move(answer.outcome);

@@ -10,6 +10,8 @@
 namespace mpseq::api {
 
 Response handle_sequence(const Request& request, const Context& context);
+// The same for a body already parsed (the HTTP service parses it once to validate it).
+Response handle_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id);
 
 // The same for a caller that holds the request as JSON and embeds the answer in its own (the
 // tic-tac-toe move): no text round trip of the request. `ok` false: `problem` is the 4xx answer.

@@ -6,6 +6,8 @@
 #
 # Usage: bench/load_ab.sh OLD_BINARY NEW_BINARY [--rounds N=3] [--duration S=5]
 #                         [--runs "healthz:32 tictactoe_move:32 tictactoe_move:1"]
+# A run is SCRIPT:CONNECTIONS with SCRIPT one of bench/wrk/*.lua (healthz, tictactoe_move,
+# sequence_inline).
 # Environment: WRK_MOVE_OPTIONS as for load.sh. Traffic goes to 127.0.0.1 only; each server is
 # stopped before the next starts and on exit.
 set -euo pipefail
@@ -46,6 +48,11 @@ for round in $(seq 1 "$rounds"); do
     label=$([ "$which" = 0 ] && echo old || echo new)
     rm -rf "$WORK/data"
     mpseq_start SERVER "$bin" "$WORK/data" "$WORK/server.log" --preload "$ROOT/examples/tictactoe" --log-level warn
+    # sequence_inline.lua sends the preloaded grammar and library inline, built once from a server.
+    if [[ "$runs" == *sequence_inline* && ! -f "$WORK/sequence.json" ]]; then
+      mpseq_inline_sequence_body "http://127.0.0.1:$SERVER_PORT" "$WORK/sequence.json" 1
+      export WRK_BODY_FILE="$WORK/sequence.json"
+    fi
     for run in $runs; do
       script="${run%%:*}"
       conns="${run##*:}"

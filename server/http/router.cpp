@@ -68,7 +68,8 @@ std::optional<RouteMatch> Router::match(const std::string& method, const std::st
     if (best == routes_.size() || templates_[r].literals > templates_[best].literals) best = r;
   }
   if (best == routes_.size()) return std::nullopt;
-  RouteMatch found{&routes_[best], {}, {}};
+  RouteMatch found;
+  found.route = &routes_[best];
   const auto& want = templates_[best].segments;
   for (std::size_t i = 0; i < want.size(); ++i)
     if (is_parameter(want[i])) add_parameter(want[i], have[i], found.params);

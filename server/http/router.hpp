@@ -3,9 +3,12 @@
 // The template is also the route's label in metrics and logs, so cardinality stays bounded.
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "server/http/http_message.hpp"
 
@@ -35,6 +38,10 @@ struct RouteMatch {
   const Route* route = nullptr;
   std::map<std::string, std::string> params;
   std::string request_id;  // set by the service before the handler runs
+  // For a route with a schema: the body as parsed and validated, so that its handler need not
+  // parse it again (a 929 KB inline sequence request was parsed three times). The handler, its only
+  // user, may take it.
+  std::shared_ptr<nlohmann::json> body;
 };
 
 class Router {

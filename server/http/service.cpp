@@ -55,15 +55,14 @@ std::string with_id(const std::string& object, const std::string& id) {
 }
 
 // A sequence request as the handler should see it: no "wait" (an HTTP matter), and a deadline no
-// longer than the server's.
-std::string prepare_sequence_body(json body, int deadline_ms) {
+// longer than the server's. Changed in place: the request stays a JSON value up to the handler.
+void prepare_sequence_body(json& body, int deadline_ms) {
   body.erase("wait");
   auto& options = body["options"];
   if (!options.is_object()) options = json::object();
   if (!options.contains("deadline_ms") || !options["deadline_ms"].is_number() ||
       options["deadline_ms"].get<double>() > deadline_ms)
     options["deadline_ms"] = deadline_ms;
-  return body.dump();
 }
 
 }  // namespace
@@ -293,10 +292,13 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
 }
 
 HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
-  auto body = json::parse(req.body.empty() ? std::string("{}") : req.body, nullptr, false);
-  const bool wait = !(body.is_object() && body.contains("wait") && body["wait"].is_boolean() && !body["wait"].get<bool>());
-  auto request = to_api(req, m, rid);
-  request.body = prepare_sequence_body(std::move(body), config_.deadline_ms);
+  // The body dispatch parsed and validated against the schema (an object), taken, not copied.
+  auto body = m.body ? m.body : std::make_shared<json>(json::parse(req.body.empty() ? std::string("{}") : req.body,
+                                                                    nullptr, false));
+  if (!body->is_object()) *body = json::object();
+  const bool wait = !(body->contains("wait") && (*body)["wait"].is_boolean() && !(*body)["wait"].get<bool>());
+  prepare_sequence_body(*body, config_.deadline_ms);
+  std::shared_ptr<const json> request = std::move(body);
   const auto id = random_hex(16);
   const std::string location = "/v1/sequences/" + id;
   api::ResourceStore* store = store_;
@@ -310,8 +312,8 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   };
 
   if (wait) {
-    auto response = evaluate(req, "sequence", rid, [request](const api::Context& context) {
-      return api::handle_sequence(request, context);
+    auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
+      return api::handle_sequence(*request, context, rid);
     });
     if (response.status < 200 || response.status >= 300) return response;
     response.body = finish_body(response, false, 0);
@@ -329,7 +331,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
     api::Context context{store, &job->cancel, &job->progress};
     api::Response r;
     try {
-      r = api::handle_sequence(request, context);
+      r = api::handle_sequence(*request, context, rid);
     } catch (...) {
       r = api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, rid);
     }
@@ -469,6 +471,7 @@ HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, s
                           e.problems, rid);
     }
     if (auto valid = api::validate_against_schema(route.schema, *body); !valid) return api::problem(valid.error(), rid);
+    match->body = std::make_shared<json>(std::move(*body));
   }
   return route.handler(req, *match);
 }

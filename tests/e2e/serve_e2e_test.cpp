@@ -749,6 +749,40 @@ TEST(ServePoolTest, AFullQueueAnswers503WithRetryAfterAndTheQueuedWorkStillFinis
   std::filesystem::remove_all(dir);
 }
 
+// A request may ask for a longer deadline than the server's --deadline-ms; the server's wins, for a
+// request that waits and for a job alike ("wait" is the server's and never reaches the engine).
+TEST(ServePoolTest, TheServersDeadlineCapsARequestsOwn) {
+  const auto dir = make_temp_dir("mpseq-e2e-deadline");
+  ServerProcess server(dir, {"--deadline-ms", "300"});
+  ASSERT_TRUE(server.wait_ready()) << server.log();
+  httplib::Client c("127.0.0.1", server.port());
+  c.set_read_timeout(30, 0);
+  const auto start = std::chrono::steady_clock::now();
+  auto waited = c.Post("/v1/sequences", slow_request(20000).dump(), "application/json");
+  ASSERT_TRUE(waited);
+  ASSERT_EQ(waited->status, 201) << waited->body;
+  const json answer = json::parse(waited->body);
+  EXPECT_EQ(answer["status"], "budget_exhausted") << waited->body;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5)) << "the 20 s the request asked for";
+
+  json async = slow_request(20000);
+  async["wait"] = false;
+  auto job = c.Post("/v1/sequences", async.dump(), "application/json");
+  ASSERT_TRUE(job);
+  ASSERT_EQ(job->status, 202) << job->body;
+  json result;
+  for (int i = 0; i < 250; ++i) {
+    auto g = c.Get(job->get_header_value("Location"));
+    ASSERT_TRUE(g);
+    result = json::parse(g->body);
+    if (result["status"] != "queued" && result["status"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(result["status"], "budget_exhausted") << result.dump();
+  EXPECT_EQ(server.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServePoolTest, AnEvaluationIsCancelledWhenItsClientGoesAway) {
   const auto dir = make_temp_dir("mpseq-e2e-cancel");
   ServerProcess server(dir, {"--threads", "1"});
