@@ -3,8 +3,6 @@
 // of a recursive grammar with via-points (it must grow linearly when nothing is backtracked into).
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -18,6 +16,7 @@
 #include "api/tictactoe_handlers.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/promp.hpp"
+#include "tests/support/example_catalog.hpp"
 #include "tests/support/pick_and_place.hpp"  // the grammar (4) fixture the tests use
 
 namespace {
@@ -160,31 +159,8 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
 // Seeds rotate as in bench/wrk/tictactoe_move.lua.
-class ExampleCatalog : public api::Catalog {
- public:
-  ExampleCatalog() {
-    auto g = api::load_grammar(read_file(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/grammar.txt"));
-    auto l = api::library_from_json(
-        nlohmann::json::parse(read_file(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/library.json")));
-    if (!g || !l) throw std::runtime_error("examples/tictactoe does not load");
-    grammar_ = *g;
-    library_ = *l;
-  }
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view) const override { return grammar_; }
-  std::shared_ptr<const primitives::Library> library(std::string_view) const override { return library_; }
-
- private:
-  static std::string read_file(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read " + path);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
-  std::shared_ptr<const grammar::Grammar> grammar_;
-  std::shared_ptr<const primitives::Library> library_;
-};
-
 void BM_TicTacToeMoveHandler(benchmark::State& state) {
-  const ExampleCatalog catalog;
+  const testing::ExampleCatalog catalog;
   api::Context context{&catalog, nullptr, nullptr};
   api::Request request;
   std::size_t bytes = 0;

@@ -1,18 +1,15 @@
 // GET /v1/tictactoe/layout and POST /v1/tictactoe/move, in-process: the answers of API.md, the
 // sequence for the chosen stone and field, the fallback to the compiled-in example, and the 4xx
 // problems with their reasons.
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "api/grammar_json.hpp"
-#include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
+#include "tests/support/example_catalog.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 
@@ -21,34 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string read(const std::string& file) {
-  std::ifstream f(std::string(MPSEQ_SOURCE_DIR) + "/examples/tictactoe/" + file);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// A store holding the example under its name, as `mpseq serve --preload examples/tictactoe` does.
-class ExampleCatalog : public api::Catalog {
- public:
-  ExampleCatalog() {
-    grammar_ = *api::load_grammar(read("grammar.txt"));
-    library_ = *api::library_from_json(json::parse(read("library.json")));
-  }
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view name) const override {
-    ++lookups;
-    return name == "tictactoe" ? grammar_ : nullptr;
-  }
-  std::shared_ptr<const primitives::Library> library(std::string_view name) const override {
-    ++lookups;
-    return name == "tictactoe" ? library_ : nullptr;
-  }
-  mutable int lookups = 0;
-
- private:
-  std::shared_ptr<const grammar::Grammar> grammar_;
-  std::shared_ptr<const primitives::Library> library_;
-};
+using testing::ExampleCatalog;
 
 api::Response move(const json& body, const api::Context& ctx = {}) {
   api::Request r;
