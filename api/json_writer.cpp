@@ -23,9 +23,9 @@ namespace mpseq::api {
 //
 // Non-integral values (every trajectory sample) and integral ones below 10^15 skip fmt's layout
 // code (its padding, grouping and locale hooks took more time than the digits): dragonbox's
-// shortest digits are laid out here by the same rule. The digits come from fmt::detail::dragonbox::to_decimal, an
-// exported function of the shared library that fmt 9 and 10 declare alike; other versions take
-// fmt's public "{}" for every number.
+// shortest digits are laid out here by the same rule. The digits come from
+// fmt::detail::dragonbox::to_decimal, an exported function of the shared library that fmt 9 and 10 declare
+// alike; other versions take fmt's public "{}" for every number.
 namespace {
 
 #if FMT_VERSION >= 90000 && FMT_VERSION < 110000
@@ -53,25 +53,25 @@ inline void eight_digits(char* p, std::uint32_t v) {
 }
 
 constexpr std::uint64_t kPowersOfTen[] = {1,
-                                           10,
-                                           100,
-                                           1000,
-                                           10000,
-                                           100000,
-                                           1000000,
-                                           10000000,
-                                           100000000,
-                                           1000000000,
-                                           10000000000,
-                                           100000000000,
-                                           1000000000000,
-                                           10000000000000,
-                                           100000000000000,
-                                           1000000000000000,
-                                           10000000000000000,
-                                           100000000000000000,
-                                           1000000000000000000,
-                                           10000000000000000000U};
+                                          10,
+                                          100,
+                                          1000,
+                                          10000,
+                                          100000,
+                                          1000000,
+                                          10000000,
+                                          100000000,
+                                          1000000000,
+                                          10000000000,
+                                          100000000000,
+                                          1000000000000,
+                                          10000000000000,
+                                          100000000000000,
+                                          1000000000000000,
+                                          10000000000000000,
+                                          100000000000000000,
+                                          1000000000000000000,
+                                          10000000000000000000U};
 
 // The number of decimal digits of v > 0: log10 from the bit length, then one comparison.
 inline int digit_count(std::uint64_t v) {
@@ -94,8 +94,10 @@ inline void write_digits(char* p, std::uint64_t v, int n) {
     two_digits(end, small % 100);
     small /= 100;
   }
-  if (small >= 10) two_digits(end - 2, small);
-  else end[-1] = static_cast<char>('0' + small);
+  if (small >= 10)
+    two_digits(end - 2, small);
+  else
+    end[-1] = static_cast<char>('0' + small);
 }
 
 // "e-05", "e+14", "e-324".
@@ -175,8 +177,12 @@ char* write_small_integral(char* o, bool negative, std::uint64_t v) {
 }
 #else
 constexpr bool kOwnLayout = false;
-char* write_non_integral(char* o, bool, double) { return o; }
-char* write_small_integral(char* o, bool, std::uint64_t) { return o; }
+char* write_non_integral(char* o, bool, double) {
+  return o;
+}
+char* write_small_integral(char* o, bool, std::uint64_t) {
+  return o;
+}
 #endif
 
 }  // namespace
@@ -191,7 +197,8 @@ char* write_json_number(char* o, double d) {
     const bool integral =
         magnitude >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(magnitude)) == magnitude;
     if (!integral) return write_non_integral(o, std::signbit(d), magnitude);
-    if (magnitude < 1e15) return write_small_integral(o, std::signbit(d), static_cast<std::uint64_t>(magnitude));
+    if (magnitude < 1e15)
+      return write_small_integral(o, std::signbit(d), static_cast<std::uint64_t>(magnitude));
   }
   char buf[32];  // fmt's longest: "-1.2345678901234567e-308", "-0.00012345678901234567"
   char* end = fmt::format_to(buf, FMT_COMPILE("{}"), d);

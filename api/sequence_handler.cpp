@@ -8,8 +8,8 @@
 
 namespace mpseq::api {
 
-SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id,
-                               JsonWriter* into) {
+SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context,
+                               const std::string& request_id, JsonWriter* into) {
   SequenceAnswer answer;
   auto job = sequence_job_from_json(body, context);
   if (!job) {

@@ -228,14 +228,24 @@ TEST(JsonNumber, ArraysAreTheNumbersJoined) {
   std::vector<double> values;
   for (int i = 0; i < 4000; ++i) {
     switch (i % 8) {
-      case 0: values.push_back(from_bits(rng.next_u64())); break;
-      case 1: values.push_back(std::round(rng.uniform() * 1000)); break;
-      case 2: values.push_back(-1.2345678901234567e-308); break;
-      case 3: values.push_back(std::numeric_limits<double>::quiet_NaN()); break;
-      default: values.push_back(2 * rng.uniform() - 1);
+      case 0:
+        values.push_back(from_bits(rng.next_u64()));
+        break;
+      case 1:
+        values.push_back(std::round(rng.uniform() * 1000));
+        break;
+      case 2:
+        values.push_back(-1.2345678901234567e-308);
+        break;
+      case 3:
+        values.push_back(std::numeric_limits<double>::quiet_NaN());
+        break;
+      default:
+        values.push_back(2 * rng.uniform() - 1);
     }
   }
-  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{50}, values.size()}) {
+  for (const std::size_t n :
+       {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{50}, values.size()}) {
     std::string want = "prefix[";
     for (std::size_t i = 0; i < n; ++i) {
       if (i > 0) want += ',';

@@ -47,7 +47,9 @@ TEST(JsonWriter, KeysAndStringsAreWhatDumpWrites) {
   w.end_array();
 
   // dump()'s text of each string; the members in the writer's call order.
-  const auto quoted = [](const std::string& s) { return json(s).dump(-1, ' ', false, json::error_handler_t::replace); };
+  const auto quoted = [](const std::string& s) {
+    return json(s).dump(-1, ' ', false, json::error_handler_t::replace);
+  };
   std::string expected = "[";
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (i > 0) expected += ',';

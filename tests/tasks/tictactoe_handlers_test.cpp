@@ -9,9 +9,9 @@
 
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
-#include "tests/support/example_catalog.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
+#include "tests/support/example_catalog.hpp"
 
 namespace mpseq::tasks::tictactoe {
 namespace {
@@ -131,7 +131,8 @@ TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
     const auto at = r.body.find(key);
     ASSERT_NE(at, std::string::npos);
     EXPECT_EQ(r.body.substr(at + key.size(), alone.body.size()), alone.body) << "seed " << seed;
-    EXPECT_EQ(r.body.compare(at + key.size() + alone.body.size(), 9, ",\"stone\":"), 0) << r.body.substr(at, 200);
+    EXPECT_EQ(r.body.compare(at + key.size() + alone.body.size(), 9, ",\"stone\":"), 0)
+        << r.body.substr(at, 200);
   }
 }
 
