@@ -192,14 +192,13 @@ char* write_json_number(char* o, double d) {
     std::memcpy(o, "null", 4);
     return o + 4;
   }
+  const double a = std::fabs(d);
+  const bool integral = a >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(a)) == a;
   if constexpr (kOwnLayout) {
-    const double magnitude = std::fabs(d);
-    const bool integral =
-        magnitude >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(magnitude)) == magnitude;
-    if (!integral) return write_non_integral(o, std::signbit(d), magnitude);
-    if (magnitude < 1e15)
-      return write_small_integral(o, std::signbit(d), static_cast<std::uint64_t>(magnitude));
+    if (!integral) return write_non_integral(o, std::signbit(d), a);
+    if (a < 1e15) return write_small_integral(o, std::signbit(d), static_cast<std::uint64_t>(a));
   }
+  // fmt's "{}" and the rewrites: every number without the own layout, the large integers with it.
   char buf[32];  // fmt's longest: "-1.2345678901234567e-308", "-0.00012345678901234567"
   char* end = fmt::format_to(buf, FMT_COMPILE("{}"), d);
   char* const s = buf + (buf[0] == '-');  // the magnitude's text
@@ -207,8 +206,6 @@ char* write_json_number(char* o, double d) {
     std::memcpy(o, from, n);
     o += n;
   };
-  const double a = std::fabs(d);
-  const bool integral = a >= 0x1p52 || static_cast<double>(static_cast<std::int64_t>(a)) == a;
   if (!integral) {
     if (end - s == 6 && std::memcmp(s, "0.000", 5) == 0) {  // "0.0001" is "1e-04" for to_chars
       s[0] = s[5];

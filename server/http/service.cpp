@@ -292,12 +292,16 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
 }
 
 HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
-  // The body dispatch parsed and validated against the schema (an object), taken, not copied.
-  auto body = m.body ? m.body : std::make_shared<json>(json::parse(req.body.empty() ? std::string("{}") : req.body,
-                                                                    nullptr, false));
-  if (!body->is_object()) *body = json::object();
+  // The body dispatch parsed and validated against the schema (an object), taken, not copied. Without
+  // it (a caller that skipped dispatch) it is parsed here, with the same limits and problems.
+  auto body = m.body;
+  if (!body) {
+    auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+    if (!parsed) return api::problem(parsed.error(), rid);
+    body = std::make_shared<json>(std::move(*parsed));
+  }
   const bool wait = !(body->contains("wait") && (*body)["wait"].is_boolean() && !(*body)["wait"].get<bool>());
-  prepare_sequence_body(*body, config_.deadline_ms);
+  if (body->is_object()) prepare_sequence_body(*body, config_.deadline_ms);  // else the handler says why
   std::shared_ptr<const json> request = std::move(body);
   const auto id = random_hex(16);
   const std::string location = "/v1/sequences/" + id;
