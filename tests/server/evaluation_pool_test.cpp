@@ -30,13 +30,15 @@ bool eventually(Condition condition) {
   return true;
 }
 
-// Occupies one thread until released.
+// Occupies one thread until released. Declared before the pool in each test, so that the pool's
+// threads are joined before it goes; the task holds its own reference to the release signal and
+// touches the blocker only to say it started.
 class Blocker {
  public:
   std::function<void()> task() {
-    return [this] {
+    return [this, released = released_] {
       started_.set_value();
-      release_.get_future().wait();
+      released.wait();
     };
   }
   void wait_started() { started_.get_future().wait(); }
@@ -44,6 +46,7 @@ class Blocker {
 
  private:
   std::promise<void> started_, release_;
+  std::shared_future<void> released_ = release_.get_future().share();
 };
 
 // Records the order in which tasks ran.
@@ -66,11 +69,11 @@ class Order {
 };
 
 TEST(EvaluationPool, QueuedTasksRunInTheOrderTheyCame) {
-  EvaluationPool pool(1, 8);
   Blocker blocker;
+  Order order;
+  EvaluationPool pool(1, 8);
   ASSERT_TRUE(pool.try_submit(blocker.task()));
   blocker.wait_started();
-  Order order;
   for (const char* name : {"a", "b", "c", "d"}) ASSERT_TRUE(pool.try_submit(order.step(name)));
   EXPECT_EQ(pool.queued(), 4u);
   EXPECT_EQ(pool.running(), 1u);
@@ -82,8 +85,8 @@ TEST(EvaluationPool, QueuedTasksRunInTheOrderTheyCame) {
 }
 
 TEST(EvaluationPool, AFullQueueRefusesAndTakesWorkAgainOnceItDrains) {
-  EvaluationPool pool(1, 1);
   Blocker blocker;
+  EvaluationPool pool(1, 1);
   ASSERT_TRUE(pool.try_submit(blocker.task()));
   blocker.wait_started();
   std::atomic<bool> queued_ran{false}, refused_ran{false};
@@ -99,8 +102,8 @@ TEST(EvaluationPool, AFullQueueRefusesAndTakesWorkAgainOnceItDrains) {
 
 TEST(EvaluationPool, IdleThreadsTakeWorkBeyondTheQueuesCapacity) {
   // Capacity counts waiting tasks: with both threads idle and no queue, two tasks are accepted.
-  EvaluationPool pool(2, 0);
   Blocker first, second;
+  EvaluationPool pool(2, 0);
   ASSERT_TRUE(pool.try_submit(first.task()));
   first.wait_started();
   ASSERT_TRUE(pool.try_submit(second.task()));
@@ -138,8 +141,8 @@ TEST(EvaluationPool, ATaskThatThrowsDoesNotTakeAThreadDown) {
 }
 
 TEST(EvaluationPool, ShutdownRunsWhatIsQueuedThenRefuses) {
-  EvaluationPool pool(1, 64);  // room to spare: a refusal below is the shutdown's
   Blocker blocker;
+  EvaluationPool pool(1, 64);  // room to spare: a refusal below is the shutdown's
   ASSERT_TRUE(pool.try_submit(blocker.task()));
   blocker.wait_started();
   std::atomic<int> ran{0};
