@@ -15,6 +15,8 @@
 
 namespace mpseq::api {
 
+class ArrayTextCache;
+
 struct Request {
   std::string body;
   std::string content_type = "application/json";
@@ -49,6 +51,7 @@ struct Context {
   const Catalog* catalog = nullptr;            // may be null
   const std::atomic<bool>* cancel = nullptr;   // set by the transport when the client is gone
   std::atomic<std::uint64_t>* progress = nullptr;  // evaluations so far, for job status; may be null
+  ArrayTextCache* text_cache = nullptr;  // a server's shared text of recurring arrays; may be null
 };
 
 }  // namespace mpseq::api

@@ -15,6 +15,8 @@
 
 namespace mpseq::api {
 
+class ArrayTextCache;
+
 class JsonWriter {
  public:
   JsonWriter() = default;
@@ -44,6 +46,8 @@ class JsonWriter {
   }
   // An array of doubles, [a,b,...], each as append_json_number writes it.
   void numbers(const double* values, std::size_t n);
+  // The same array, its text from `cache` when these exact numbers were written before.
+  void numbers(const double* values, std::size_t n, ArrayTextCache& cache);
   // A complete JSON value already written as text (e.g. by another JsonWriter).
   void raw(std::string_view text);
 

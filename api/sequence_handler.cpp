@@ -25,9 +25,9 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
   answer.ok = true;
   answer.outcome = evaluation::to_string(result->status);
   if (into)
-    write_sequence_result(*into, *result, *job);
+    write_sequence_result(*into, *result, *job, context.text_cache);
   else
-    answer.result = sequence_result_text(*result, *job);
+    answer.result = sequence_result_text(*result, *job, context.text_cache);
   return answer;
 }
 

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "api/array_text_cache.hpp"
 #include "engine/grammar/attribute_program.hpp"
 
 namespace mpseq::api {
@@ -53,8 +54,8 @@ const char* assertion_name(evaluation::Failure::Assertion a) {
 
 class ResultWriter {
  public:
-  ResultWriter(JsonWriter& w, const SequenceJob& job)
-      : w_(w), job_(job), g_(*job.grammar), dims_(job.library->dims) {
+  ResultWriter(JsonWriter& w, const SequenceJob& job, ArrayTextCache* cache)
+      : w_(w), job_(job), g_(*job.grammar), dims_(job.library->dims), cache_(cache) {
     map_order(dims_.size(), [&](std::size_t i) -> const std::string& { return dims_[i]; }, dim_order_);
     map_order(job.request.targets.size(),
               [&](std::size_t i) -> const std::string& { return job_.request.targets[i].key; }, target_order_);
@@ -155,7 +156,11 @@ class ResultWriter {
     w_.begin_object();
     for (const std::size_t i : first_dims(std::min(dims_.size(), static_cast<std::size_t>(m.cols())))) {
       w_.key(dims_[i]);
-      doubles(m.data() + static_cast<Eigen::Index>(i) * m.rows(), static_cast<std::size_t>(m.rows()));
+      const double* column = m.data() + static_cast<Eigen::Index>(i) * m.rows();
+      if (cache_)
+        w_.numbers(column, static_cast<std::size_t>(m.rows()), *cache_);  // trajectories recur across answers
+      else
+        doubles(column, static_cast<std::size_t>(m.rows()));
     }
     w_.end_object();
   }
@@ -458,6 +463,7 @@ class ResultWriter {
   const SequenceJob& job_;
   const grammar::Grammar& g_;
   const std::vector<std::string>& dims_;
+  ArrayTextCache* cache_;  // may be null
   std::vector<std::size_t> dim_order_, target_order_;
   std::vector<std::size_t> scratch_, given_;  // reused by the small objects (points, target counts)
   std::vector<double> last_phase_;             // the phases of the last trajectory written,
@@ -477,14 +483,15 @@ std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) 
 
 }  // namespace
 
-void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job) {
+void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job,
+                           ArrayTextCache* cache) {
   out.reserve(estimated_size(result, job));
-  ResultWriter(out, job).result(result);
+  ResultWriter(out, job, cache).result(result);
 }
 
-std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job) {
+std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job, ArrayTextCache* cache) {
   JsonWriter out;
-  write_sequence_result(out, result, job);
+  write_sequence_result(out, result, job, cache);
   return out.take();
 }
 

@@ -37,6 +37,8 @@ void add_serve_options(CLI::App& c, ServerConfig& config) {
       ->envname("MPSEQ_DRAIN_TIMEOUT")->check(CLI::Range(0, 3600));
   c.add_option("--max-sequences", config.max_sequences, "stored sequence results kept")
       ->envname("MPSEQ_MAX_SEQUENCES");
+  c.add_option("--text-cache-mb", config.text_cache_mb, "MiB of trajectory text kept for answers that repeat it (0: off)")
+      ->envname("MPSEQ_TEXT_CACHE_MB")->check(CLI::Range(std::size_t{0}, std::size_t{4096}));
   c.add_option("--api-token", config.api_token, "bearer token for writes (prefer MPSEQ_API_TOKEN)")
       ->envname("MPSEQ_API_TOKEN");
   c.add_option("--api-token-file", config.api_token_file, "file holding the bearer token")
@@ -92,6 +94,7 @@ nlohmann::json describe(const ServerConfig& c) {
           {"deadline_ms", c.deadline_ms},
           {"drain_timeout_s", c.drain_timeout_s},
           {"max_sequences", c.max_sequences},
+          {"text_cache_mb", c.text_cache_mb},
           {"api_token", c.api_token.empty() ? "" : "<redacted>"},
           {"api_token_file", c.api_token_file},
           {"auth_reads", c.auth_reads},

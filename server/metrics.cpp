@@ -56,6 +56,40 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Help("Asynchronous sequence jobs not finished")
                .Register(*registry_)
                .Add({});
+  auto& lookups = prometheus::BuildCounter()
+                      .Name("mpseq_text_cache_lookups_total")
+                      .Help("Trajectory arrays looked up in the text cache, by result")
+                      .Register(*registry_);
+  text_cache_hits_ = &lookups.Add({{"result", "hit"}});
+  text_cache_misses_ = &lookups.Add({{"result", "miss"}});
+  text_cache_evictions_ = &prometheus::BuildCounter()
+                               .Name("mpseq_text_cache_evictions_total")
+                               .Help("Arrays dropped from the full text cache")
+                               .Register(*registry_)
+                               .Add({});
+  text_cache_bytes_ = &prometheus::BuildGauge()
+                           .Name("mpseq_text_cache_bytes")
+                           .Help("Bytes the text cache holds (numbers, text and overhead)")
+                           .Register(*registry_)
+                           .Add({});
+  text_cache_entries_ = &prometheus::BuildGauge()
+                             .Name("mpseq_text_cache_entries")
+                             .Help("Arrays the text cache holds")
+                             .Register(*registry_)
+                             .Add({});
+}
+
+void Metrics::set_text_cache(const api::ArrayTextCache::Stats& stats) {
+  const std::lock_guard lock(text_cache_mutex_);
+  const auto advance = [](prometheus::Counter& c, std::uint64_t now, std::uint64_t& seen) {
+    if (now > seen) c.Increment(static_cast<double>(now - seen));
+    seen = now;
+  };
+  advance(*text_cache_hits_, stats.hits, text_cache_seen_.hits);
+  advance(*text_cache_misses_, stats.misses, text_cache_seen_.misses);
+  advance(*text_cache_evictions_, stats.evictions, text_cache_seen_.evictions);
+  text_cache_bytes_->Set(static_cast<double>(stats.bytes));
+  text_cache_entries_->Set(static_cast<double>(stats.entries));
 }
 
 void Metrics::observe_request(const std::string& route, const std::string& method, int status, double seconds) {

@@ -1,6 +1,8 @@
 #pragma once
 // Prometheus metrics through prometheus-cpp's core and its text serializer (served at /metrics).
+#include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <prometheus/counter.h>
@@ -8,6 +10,8 @@
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
+
+#include "api/array_text_cache.hpp"
 
 namespace mpseq::server {
 
@@ -23,6 +27,8 @@ class Metrics {
   prometheus::Gauge& requests_in_flight() { return *in_flight_; }
   prometheus::Gauge& jobs_active() { return *jobs_; }
   void set_resources(const std::string& kind, double count);
+  // The trajectory text cache as of now (its counters advance by what happened since the last call).
+  void set_text_cache(const api::ArrayTextCache::Stats& stats);
   // Prometheus text exposition format 0.0.4.
   std::string serialize() const;
 
@@ -37,6 +43,13 @@ class Metrics {
   prometheus::Gauge* running_;
   prometheus::Gauge* in_flight_;
   prometheus::Gauge* jobs_;
+  prometheus::Counter* text_cache_hits_;
+  prometheus::Counter* text_cache_misses_;
+  prometheus::Counter* text_cache_evictions_;
+  prometheus::Gauge* text_cache_bytes_;
+  prometheus::Gauge* text_cache_entries_;
+  std::mutex text_cache_mutex_;
+  api::ArrayTextCache::Stats text_cache_seen_;  // what the counters hold
 };
 
 }  // namespace mpseq::server

@@ -74,7 +74,8 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
       jobs_(jobs),
       auth_(config.api_token),
       cors_(config.cors_origins),
-      static_files_(config.web_dir) {
+      static_files_(config.web_dir),
+      text_cache_(config.text_cache_mb > 0 ? std::make_unique<api::ArrayTextCache>(config.text_cache_mb << 20) : nullptr) {
   add_routes();
 }
 
@@ -116,6 +117,7 @@ void Service::add_routes() {
       metrics_.set_resources("library", static_cast<double>(store_->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
     }
     metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
+    if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
     HttpResponse res;
     res.status = 200;
     res.content_type = "text/plain; version=0.0.4; charset=utf-8";
@@ -247,8 +249,9 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   auto task = std::make_shared<Task>();
   auto future = task->done.get_future();
   api::ResourceStore* store = store_;
-  const auto submitted = pool_.try_submit([task, work = std::move(work), store, request_id] {
-    api::Context context{store, &task->cancel, &task->progress};
+  api::ArrayTextCache* cache = text_cache_.get();
+  const auto submitted = pool_.try_submit([task, work = std::move(work), store, cache, request_id] {
+    api::Context context{store, &task->cancel, &task->progress, cache};
     try {
       task->done.set_value(work(context));
     } catch (const std::exception& e) {
@@ -332,7 +335,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   const auto submitted = pool_.try_submit([this, job, request, store, finish_body, rid] {
     job->state = Job::State::running;
     const auto start = Clock::now();
-    api::Context context{store, &job->cancel, &job->progress};
+    api::Context context{store, &job->cancel, &job->progress, text_cache_.get()};
     api::Response r;
     try {
       r = api::handle_sequence(*request, context, rid);

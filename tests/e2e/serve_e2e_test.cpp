@@ -573,6 +573,51 @@ TEST(ServeLogTest, RequestLinesFollowTheLogLevel) {
   }
 }
 
+// A metric's value in Prometheus text ("name{labels} value"), or -1 when the series is missing.
+double metric_value(const std::string& text, const std::string& series) {
+  const auto at = text.find("\n" + series + " ");
+  if (at == std::string::npos) return -1;
+  return std::stod(text.substr(at + series.size() + 2));
+}
+
+// The same move twice: the second answer's trajectories come from the text cache, the same bytes;
+// /metrics counts the lookups. With --text-cache-mb 0 nothing is kept and the answers are the same.
+TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
+  std::string first_answer;
+  for (const bool off : {false, true}) {
+    const auto dir = make_temp_dir("mpseq-e2e-cache");
+    ServerProcess server(dir, off ? std::vector<std::string>{"--text-cache-mb", "0"} : std::vector<std::string>{});
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_read_timeout(30, 0);
+    const std::string body = R"({"board": "X........", "seed": 5, "options": {"report_elapsed": false}})";
+    auto a = c.Post("/v1/tictactoe/move", body, "application/json");
+    auto b = c.Post("/v1/tictactoe/move", body, "application/json");
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->status, 200) << a->body;
+    EXPECT_EQ(b->body, a->body);
+    if (first_answer.empty()) first_answer = a->body;
+    EXPECT_EQ(a->body, first_answer) << "the answer depends on the cache";
+    auto m = c.Get("/metrics");
+    ASSERT_TRUE(m);
+    const double hits = metric_value(m->body, R"(mpseq_text_cache_lookups_total{result="hit"})");
+    const double misses = metric_value(m->body, R"(mpseq_text_cache_lookups_total{result="miss"})");
+    const double entries = metric_value(m->body, "mpseq_text_cache_entries");
+    if (off) {
+      EXPECT_EQ(hits, 0) << m->body;
+      EXPECT_EQ(misses, 0) << m->body;
+    } else {
+      EXPECT_GE(hits, 40) << m->body;  // the second move's 40 arrays at least
+      EXPECT_GT(misses, 0) << m->body;
+      EXPECT_EQ(hits + misses, 80) << m->body;
+      EXPECT_EQ(entries, misses) << m->body;
+      EXPECT_GT(metric_value(m->body, "mpseq_text_cache_bytes"), 0) << m->body;
+    }
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+    std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
   const auto dir = make_temp_dir("mpseq-e2e-restart");
   std::string grammar_id, library_id, sequence_url;

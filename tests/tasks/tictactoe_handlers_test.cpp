@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "api/array_text_cache.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
@@ -134,6 +135,35 @@ TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
     EXPECT_EQ(r.body.compare(at + key.size() + alone.body.size(), 9, ",\"stone\":"), 0)
         << r.body.substr(at, 200);
   }
+}
+
+// A server shares a text cache between its answers: the trajectories of a move played before come
+// from it, and every answer is byte for byte the one written without it.
+TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
+  ExampleCatalog catalog;
+  api::ArrayTextCache cache(16 << 20);
+  api::Context plain, cached;
+  plain.catalog = cached.catalog = &catalog;
+  cached.text_cache = &cache;
+  std::uint64_t hits = 0, lookups = 0;
+  for (int round = 0; round < 2; ++round)
+    for (const char* board : {"X........", "....X....", "X.O.X...."})
+      for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+        const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+        const auto without = move(body, plain);
+        const auto with = move(body, cached);
+        ASSERT_EQ(without.status, 200) << without.body;
+        EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
+        // 5 steps of 4 dimensions, mean and std: 40 arrays a move, all there the second time.
+        const auto stats = cache.stats();
+        EXPECT_EQ(stats.hits + stats.misses, lookups + 40) << board << " seed " << seed;
+        if (round == 1) {
+          EXPECT_EQ(stats.hits, hits + 40) << board << " seed " << seed;
+        }
+        hits = stats.hits;
+        lookups = stats.hits + stats.misses;
+      }
+  EXPECT_GT(cache.stats().entries, 0u);
 }
 
 TEST(TicTacToeHandlers, EveryStoneCanBeTheOneTaken) {
