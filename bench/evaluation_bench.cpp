@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "api/array_text_cache.hpp"
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
 #include "api/library_json.hpp"
@@ -158,10 +159,12 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
-// Seeds rotate as in bench/wrk/tictactoe_move.lua.
+// Seeds rotate as in bench/wrk/tictactoe_move.lua. Argument 1: with the server's shared text cache
+// (warm after the first 64 seeds), 0: without.
 void BM_TicTacToeMoveHandler(benchmark::State& state) {
   const testing::ExampleCatalog catalog;
-  api::Context context{&catalog, nullptr, nullptr};
+  api::ArrayTextCache cache(16 << 20);
+  api::Context context{&catalog, nullptr, nullptr, state.range(0) != 0 ? &cache : nullptr};
   api::Request request;
   std::size_t bytes = 0;
   std::uint64_t seed = 0;
@@ -174,7 +177,8 @@ void BM_TicTacToeMoveHandler(benchmark::State& state) {
   }
   state.counters["response_bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(BM_TicTacToeMoveHandler)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TicTacToeMoveHandler)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TicTacToeMoveHandler)->Arg(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);
 
 // A line world: `step` moves +1 from wherever it starts (2 dimensions, 10 basis functions), `last`
 // likewise. S -> step S | last, step consumes the waypoint target at its end and passes the

@@ -3,8 +3,10 @@
 #include <iostream>
 
 #include "server/cli/commands.hpp"
+#include "server/malloc_tuning.hpp"
 
 int main(int argc, char** argv) {
+  mpseq::server::tune_malloc(argc, argv);  // may re-execute `serve` once (server/malloc_tuning.hpp)
   CLI::App app{"mpseq: sequence robot movement primitives with attribute grammars"};
   app.require_subcommand(1);
   int status = 0;

@@ -16,6 +16,7 @@
 #include "server/jobs/evaluation_pool.hpp"
 #include "server/jobs/job_registry.hpp"
 #include "server/logging.hpp"
+#include "server/malloc_tuning.hpp"
 #include "server/metrics.hpp"
 #include "server/store/sqlite_store.hpp"
 
@@ -80,7 +81,7 @@ int serve(ServerConfig config) {
     return 2;
   }
   set_log_level(config.log_level);
-  log_lifecycle("config", {{"config", describe(config)}});
+  log_lifecycle("config", {{"config", describe(config)}, {"malloc", malloc_tuning_in_effect()}});
   if (auto ok = api::check_embedded_schemas(); !ok) {
     log_event(spdlog::level::critical, "schemas broken", {{"error", ok.error().message}});
     return 1;

@@ -618,6 +618,27 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
   }
 }
 
+// `serve` re-executes itself once with glibc's per-thread cache raised (server/malloc_tuning.hpp),
+// keeps an operator's own count, and can be told not to; the configuration line says which.
+TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
+  const std::vector<std::pair<std::map<std::string, std::string>, std::string>> cases = {
+      {{}, "\"malloc\":\"glibc.malloc.tcache_count=200\""},
+      {{{"GLIBC_TUNABLES", "glibc.malloc.tcache_count=9"}}, "\"malloc\":\"glibc.malloc.tcache_count=9\""},
+      {{{"MPSEQ_MALLOC_TUNING", "off"}}, "\"malloc\":\"glibc default\""}};
+  for (const auto& [env, expected] : cases) {
+    const auto dir = make_temp_dir("mpseq-e2e-malloc");
+    ServerProcess server(dir, {}, env);
+    ASSERT_TRUE(server.wait_ready()) << server.log();
+    httplib::Client c("127.0.0.1", server.port());
+    auto h = c.Get("/healthz");
+    ASSERT_TRUE(h);
+    EXPECT_EQ(h->status, 200);
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+    EXPECT_NE(server.log().find(expected), std::string::npos) << server.log();
+    std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
   const auto dir = make_temp_dir("mpseq-e2e-restart");
   std::string grammar_id, library_id, sequence_url;
