@@ -9,7 +9,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "api/array_text_cache.hpp"
+#include "api/text_cache.hpp"
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
 #include "api/library_json.hpp"
@@ -163,13 +163,16 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 // (warm after the first 64 seeds), 0: without.
 void BM_TicTacToeMoveHandler(benchmark::State& state) {
   const testing::ExampleCatalog catalog;
-  api::ArrayTextCache cache(16 << 20);
+  api::TextCache cache(16 << 20);
   api::Context context{&catalog, nullptr, nullptr, state.range(0) != 0 ? &cache : nullptr};
   api::Request request;
   std::size_t bytes = 0;
   std::uint64_t seed = 0;
   for (auto _ : state) {
-    request.body = R"({"board": "X........", "seed": )" + std::to_string(++seed % 64) + "}";
+    // The boards of bench/load.sh's move runs, in turn.
+    static constexpr const char* kBoards[] = {"X........", "....X....", "X...O...X", "X.O.X....", "..X.O.X..", "XO..X...."};
+    ++seed;
+    request.body = std::string(R"({"board": ")") + kBoards[seed % 6] + R"(", "seed": )" + std::to_string(seed % 64) + "}";
     auto response = api::handle_tictactoe_move(request, context);
     if (response.status != 200) state.SkipWithError(response.body.c_str());
     bytes = response.body.size();
