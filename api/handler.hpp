@@ -15,7 +15,7 @@
 
 namespace mpseq::api {
 
-class TextCache;
+class ArrayTextCache;
 
 struct Request {
   std::string body;
@@ -51,7 +51,7 @@ struct Context {
   const Catalog* catalog = nullptr;            // may be null
   const std::atomic<bool>* cancel = nullptr;   // set by the transport when the client is gone
   std::atomic<std::uint64_t>* progress = nullptr;  // evaluations so far, for job status; may be null
-  TextCache* text_cache = nullptr;  // a server's shared text of recurring trajectories; may be null
+  ArrayTextCache* text_cache = nullptr;  // a server's shared text of recurring arrays; may be null
 };
 
 }  // namespace mpseq::api

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/array_text_cache.hpp"
+
 namespace mpseq::api {
 
 // fmt's "{}" (dragonbox, through fmt's public API) is std::to_chars's shortest text except where
@@ -354,6 +356,11 @@ void JsonWriter::value(std::string_view s) {
 void JsonWriter::numbers(const double* values, std::size_t n) {
   separate();
   append_json_numbers(out_, values, n);
+}
+
+void JsonWriter::numbers(const double* values, std::size_t n, ArrayTextCache& cache) {
+  separate();
+  cache.append(out_, values, n);
 }
 
 void JsonWriter::raw(std::string_view text) {

@@ -15,6 +15,8 @@
 
 namespace mpseq::api {
 
+class ArrayTextCache;
+
 class JsonWriter {
  public:
   JsonWriter() = default;
@@ -44,20 +46,10 @@ class JsonWriter {
   }
   // An array of doubles, [a,b,...], each as append_json_number writes it.
   void numbers(const double* values, std::size_t n);
+  // The same array, its text from `cache` when these exact numbers were written before.
+  void numbers(const double* values, std::size_t n, ArrayTextCache& cache);
   // A complete JSON value already written as text (e.g. by another JsonWriter).
   void raw(std::string_view text);
-  // A complete JSON value appended by write(std::string&) when it returns true (e.g. a cache's
-  // text); when it returns false nothing is written.
-  template <class Write>
-  bool raw_if(Write&& write) {
-    const std::size_t size = out_.size();
-    const bool comma = comma_;
-    separate();
-    if (write(out_)) return true;
-    out_.resize(size);
-    comma_ = comma;
-    return false;
-  }
 
   const std::string& text() const { return out_; }
   std::string take() { return std::move(out_); }

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 #include "engine/grammar/attribute_program.hpp"
 
 namespace mpseq::api {
@@ -54,7 +54,7 @@ const char* assertion_name(evaluation::Failure::Assertion a) {
 
 class ResultWriter {
  public:
-  ResultWriter(JsonWriter& w, const SequenceJob& job, TextCache* cache)
+  ResultWriter(JsonWriter& w, const SequenceJob& job, ArrayTextCache* cache)
       : w_(w), job_(job), g_(*job.grammar), dims_(job.library->dims), cache_(cache) {
     map_order(dims_.size(), [&](std::size_t i) -> const std::string& { return dims_[i]; }, dim_order_);
     map_order(job.request.targets.size(),
@@ -156,40 +156,16 @@ class ResultWriter {
     w_.begin_object();
     for (const std::size_t i : first_dims(std::min(dims_.size(), static_cast<std::size_t>(m.cols())))) {
       w_.key(dims_[i]);
-      doubles(m.data() + static_cast<Eigen::Index>(i) * m.rows(), static_cast<std::size_t>(m.rows()));
+      const double* column = m.data() + static_cast<Eigen::Index>(i) * m.rows();
+      if (cache_)
+        w_.numbers(column, static_cast<std::size_t>(m.rows()), *cache_);  // trajectories recur across answers
+      else
+        doubles(column, static_cast<std::size_t>(m.rows()));
     }
     w_.end_object();
   }
 
-  // A trajectory's text is a function of its numbers' bits and the dimension names: from the cache
-  // when written before. Called right after its key, so its text starts where the writer is.
   void trajectory(const primitives::Trajectory& t) {
-    if (!cache_) return write_trajectory(t);
-    trajectory_key(t);
-    if (w_.raw_if([this](std::string& out) { return cache_->append(out, key_); })) return;
-    const std::size_t start = w_.text().size();
-    write_trajectory(t);
-    cache_->put(key_, std::string_view(w_.text()).substr(start));
-  }
-
-  // The names (each after its length, so no two lists run together alike), the shape, the bits.
-  void trajectory_key(const primitives::Trajectory& t) {
-    const auto bytes = [this](const void* p, std::size_t n) { key_.append(static_cast<const char*>(p), n); };
-    key_.clear();
-    for (const auto& d : dims_) {
-      const std::size_t n = d.size();
-      bytes(&n, sizeof n);
-      key_ += d;
-    }
-    const std::size_t shape[3] = {t.phase.size(), static_cast<std::size_t>(t.mean.cols()),
-                                  static_cast<std::size_t>(t.std.cols())};
-    bytes(shape, sizeof shape);
-    bytes(t.phase.data(), t.phase.size() * sizeof(double));
-    bytes(t.mean.data(), static_cast<std::size_t>(t.mean.size()) * sizeof(double));
-    bytes(t.std.data(), static_cast<std::size_t>(t.std.size()) * sizeof(double));
-  }
-
-  void write_trajectory(const primitives::Trajectory& t) {
     w_.begin_object();
     w_.key("mean");
     columns(t.mean);
@@ -487,8 +463,7 @@ class ResultWriter {
   const SequenceJob& job_;
   const grammar::Grammar& g_;
   const std::vector<std::string>& dims_;
-  TextCache* cache_;  // may be null
-  std::string key_;   // the trajectory's key in cache_
+  ArrayTextCache* cache_;  // may be null
   std::vector<std::size_t> dim_order_, target_order_;
   std::vector<std::size_t> scratch_, given_;  // reused by the small objects (points, target counts)
   std::vector<double> last_phase_;             // the phases of the last trajectory written,
@@ -509,12 +484,12 @@ std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) 
 }  // namespace
 
 void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job,
-                           TextCache* cache) {
+                           ArrayTextCache* cache) {
   out.reserve(estimated_size(result, job));
   ResultWriter(out, job, cache).result(result);
 }
 
-std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job, TextCache* cache) {
+std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job, ArrayTextCache* cache) {
   JsonWriter out;
   write_sequence_result(out, result, job, cache);
   return out.take();

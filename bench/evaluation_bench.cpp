@@ -9,7 +9,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
 #include "api/library_json.hpp"
@@ -159,21 +159,26 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
-// Seeds rotate as in bench/wrk/tictactoe_move.lua. Argument 1: with the server's shared text cache
-// (warm after the first 64 seeds), 0: without.
+// Boards and seeds rotate as in bench/wrk/tictactoe_move.lua (the boards of bench/load.sh's move
+// runs): 192 different requests. Argument 1: with the server's shared text cache, warmed by one
+// round of them first, as a server's is after its first seconds; 0: without.
 void BM_TicTacToeMoveHandler(benchmark::State& state) {
+  static constexpr const char* kBoards[] = {"X........", "....X....", "X...O...X", "X.O.X....", "..X.O.X..", "XO..X...."};
   const testing::ExampleCatalog catalog;
-  api::TextCache cache(16 << 20);
+  api::ArrayTextCache cache(16 << 20);
   api::Context context{&catalog, nullptr, nullptr, state.range(0) != 0 ? &cache : nullptr};
   api::Request request;
-  std::size_t bytes = 0;
   std::uint64_t seed = 0;
-  for (auto _ : state) {
-    // The boards of bench/load.sh's move runs, in turn.
-    static constexpr const char* kBoards[] = {"X........", "....X....", "X...O...X", "X.O.X....", "..X.O.X..", "XO..X...."};
+  const auto next = [&] {
     ++seed;
     request.body = std::string(R"({"board": ")") + kBoards[seed % 6] + R"(", "seed": )" + std::to_string(seed % 64) + "}";
-    auto response = api::handle_tictactoe_move(request, context);
+    return api::handle_tictactoe_move(request, context);
+  };
+  if (context.text_cache)
+    for (int i = 0; i < 192; ++i) next();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    auto response = next();
     if (response.status != 200) state.SkipWithError(response.body.c_str());
     bytes = response.body.size();
     benchmark::DoNotOptimize(response);

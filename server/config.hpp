@@ -31,9 +31,8 @@ struct ServerConfig {
   int deadline_ms = 30000;    // per evaluation; a request's own deadline_ms is capped to it
   int drain_timeout_s = 30;   // SIGTERM: how long in-flight work may take before it is cancelled
   std::size_t max_sequences = 10000;  // stored sequence results kept (oldest dropped)
-  // The text of trajectories kept for the answers that repeat them (api/text_cache.hpp); 0 turns
-  // it off. 16 MiB holds ~1 300 trajectories of 50 samples in 4 dimensions (~12 KB each with their
-  // key): every one the tic-tac-toe moves of bench/load.sh write (~170).
+  // The text of trajectory arrays kept for the answers that repeat them (api/array_text_cache.hpp);
+  // 0 turns it off. 16 MiB holds ~14 000 arrays of 50 samples: every tic-tac-toe move's.
   std::size_t text_cache_mb = 16;
 
   std::string api_token;       // never printed; prefer MPSEQ_API_TOKEN or a file (ps shows flags)

@@ -58,13 +58,13 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Add({});
   auto& lookups = prometheus::BuildCounter()
                       .Name("mpseq_text_cache_lookups_total")
-                      .Help("Trajectories looked up in the text cache, by result")
+                      .Help("Trajectory arrays looked up in the text cache, by result")
                       .Register(*registry_);
   text_cache_hits_ = &lookups.Add({{"result", "hit"}});
   text_cache_misses_ = &lookups.Add({{"result", "miss"}});
   text_cache_evictions_ = &prometheus::BuildCounter()
                                .Name("mpseq_text_cache_evictions_total")
-                               .Help("Trajectories dropped from the full text cache")
+                               .Help("Arrays dropped from the full text cache")
                                .Register(*registry_)
                                .Add({});
   text_cache_bytes_ = &prometheus::BuildGauge()
@@ -74,12 +74,12 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                            .Add({});
   text_cache_entries_ = &prometheus::BuildGauge()
                              .Name("mpseq_text_cache_entries")
-                             .Help("Trajectories the text cache holds")
+                             .Help("Arrays the text cache holds")
                              .Register(*registry_)
                              .Add({});
 }
 
-void Metrics::set_text_cache(const api::TextCache::Stats& stats) {
+void Metrics::set_text_cache(const api::ArrayTextCache::Stats& stats) {
   const std::lock_guard lock(text_cache_mutex_);
   const auto advance = [](prometheus::Counter& c, std::uint64_t now, std::uint64_t& seen) {
     if (now > seen) c.Increment(static_cast<double>(now - seen));

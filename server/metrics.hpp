@@ -11,7 +11,7 @@
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
 
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 
 namespace mpseq::server {
 
@@ -28,7 +28,7 @@ class Metrics {
   prometheus::Gauge& jobs_active() { return *jobs_; }
   void set_resources(const std::string& kind, double count);
   // The trajectory text cache as of now (its counters advance by what happened since the last call).
-  void set_text_cache(const api::TextCache::Stats& stats);
+  void set_text_cache(const api::ArrayTextCache::Stats& stats);
   // Prometheus text exposition format 0.0.4.
   std::string serialize() const;
 
@@ -49,7 +49,7 @@ class Metrics {
   prometheus::Gauge* text_cache_bytes_;
   prometheus::Gauge* text_cache_entries_;
   std::mutex text_cache_mutex_;
-  api::TextCache::Stats text_cache_seen_;  // what the counters hold
+  api::ArrayTextCache::Stats text_cache_seen_;  // what the counters hold
 };
 
 }  // namespace mpseq::server

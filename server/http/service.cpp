@@ -75,7 +75,7 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
       auth_(config.api_token),
       cors_(config.cors_origins),
       static_files_(config.web_dir),
-      text_cache_(config.text_cache_mb > 0 ? std::make_unique<api::TextCache>(config.text_cache_mb << 20) : nullptr) {
+      text_cache_(config.text_cache_mb > 0 ? std::make_unique<api::ArrayTextCache>(config.text_cache_mb << 20) : nullptr) {
   add_routes();
 }
 
@@ -249,7 +249,7 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   auto task = std::make_shared<Task>();
   auto future = task->done.get_future();
   api::ResourceStore* store = store_;
-  api::TextCache* cache = text_cache_.get();
+  api::ArrayTextCache* cache = text_cache_.get();
   const auto submitted = pool_.try_submit([task, work = std::move(work), store, cache, request_id] {
     api::Context context{store, &task->cancel, &task->progress, cache};
     try {

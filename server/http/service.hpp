@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 #include "api/resource_store.hpp"
 #include "server/config.hpp"
 #include "server/http/auth.hpp"
@@ -44,7 +44,7 @@ class Service {
   std::size_t in_flight() const { return in_flight_.load() + jobs_.active(); }
   const Router& router() const { return router_; }
   // The answers' shared trajectory text; null when --text-cache-mb is 0.
-  const api::TextCache* text_cache() const { return text_cache_.get(); }
+  const api::ArrayTextCache* text_cache() const { return text_cache_.get(); }
   // Stop every running evaluation (the drain deadline passed).
   void cancel_all() { cancel_all_ = true; jobs_.cancel_all(); }
 
@@ -76,7 +76,7 @@ class Service {
   CorsPolicy cors_;
   StaticFiles static_files_;
   Router router_;
-  std::unique_ptr<api::TextCache> text_cache_;
+  std::unique_ptr<api::ArrayTextCache> text_cache_;
   std::atomic<Readiness> readiness_{Readiness::starting};
   std::atomic<std::size_t> in_flight_{0};
   std::atomic<bool> cancel_all_{false};

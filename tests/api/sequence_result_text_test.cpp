@@ -22,7 +22,7 @@
 #include "api/library_json.hpp"
 #include "api/sequence_json.hpp"
 #include "api/sequence_result_text.hpp"
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 #include "engine/core/random.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/grammar/attribute_program.hpp"
@@ -349,7 +349,7 @@ TEST(SequenceResultText, SampleWithTrajectoriesIsTheTreesValue) {
   expect_reference_value(e);
 }
 
-// A server's shared cache of trajectory text: the same text as without it, written again from it,
+// A server's shared cache of trajectory arrays: the same text as without it, written again from it,
 // and never another library's text for the same numbers under other dimension names.
 TEST(SequenceResultText, TheSharedTrajectoryCacheChangesNoText) {
   const Evaluated e = evaluate_body(scene_request(0.72, 0.30, 0.50, -0.30));
@@ -359,7 +359,7 @@ TEST(SequenceResultText, TheSharedTrajectoryCacheChangesNoText) {
   library->dims[0] = "renamed_" + library->dims[0];
   renamed.job.library = library;
 
-  TextCache cache(1 << 20);
+  ArrayTextCache cache(1 << 20);
   const std::string plain = sequence_result_text(e.result, e.job);
   const std::string plain_renamed = sequence_result_text(renamed.result, renamed.job);
   ASSERT_NE(plain, plain_renamed);
@@ -367,7 +367,7 @@ TEST(SequenceResultText, TheSharedTrajectoryCacheChangesNoText) {
   const auto first = cache.stats();
   EXPECT_GT(first.misses, 0u);
   EXPECT_EQ(sequence_result_text(e.result, e.job, &cache), plain);
-  // Every trajectory from the cache the second time (some already the first: sequences share steps).
+  // Every array from the cache the second time (some already the first: sequences share steps).
   EXPECT_EQ(cache.stats().hits, first.hits + (first.hits + first.misses));
   EXPECT_EQ(cache.stats().misses, first.misses);
   EXPECT_EQ(sequence_result_text(renamed.result, renamed.job, &cache), plain_renamed);

@@ -607,9 +607,9 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
       EXPECT_EQ(hits, 0) << m->body;
       EXPECT_EQ(misses, 0) << m->body;
     } else {
-      EXPECT_GE(hits, 5) << m->body;  // the second move's 5 trajectories at least
+      EXPECT_GE(hits, 40) << m->body;  // the second move's 40 arrays at least
       EXPECT_GT(misses, 0) << m->body;
-      EXPECT_EQ(hits + misses, 10) << m->body;
+      EXPECT_EQ(hits + misses, 80) << m->body;
       EXPECT_EQ(entries, misses) << m->body;
       EXPECT_GT(metric_value(m->body, "mpseq_text_cache_bytes"), 0) << m->body;
     }

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "api/text_cache.hpp"
+#include "api/array_text_cache.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
@@ -141,7 +141,7 @@ TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
 // from it, and every answer is byte for byte the one written without it.
 TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
   ExampleCatalog catalog;
-  api::TextCache cache(16 << 20);
+  api::ArrayTextCache cache(16 << 20);
   api::Context plain, cached;
   plain.catalog = cached.catalog = &catalog;
   cached.text_cache = &cache;
@@ -154,11 +154,11 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
         const auto with = move(body, cached);
         ASSERT_EQ(without.status, 200) << without.body;
         EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
-        // A move's 5 steps, 5 trajectories, all there the second time.
+        // 5 steps of 4 dimensions, mean and std: 40 arrays a move, all there the second time.
         const auto stats = cache.stats();
-        EXPECT_EQ(stats.hits + stats.misses, lookups + 5) << board << " seed " << seed;
+        EXPECT_EQ(stats.hits + stats.misses, lookups + 40) << board << " seed " << seed;
         if (round == 1) {
-          EXPECT_EQ(stats.hits, hits + 5) << board << " seed " << seed;
+          EXPECT_EQ(stats.hits, hits + 40) << board << " seed " << seed;
         }
         hits = stats.hits;
         lookups = stats.hits + stats.misses;
