@@ -32,7 +32,8 @@ struct ServerConfig {
   int drain_timeout_s = 30;   // SIGTERM: how long in-flight work may take before it is cancelled
   std::size_t max_sequences = 10000;  // stored sequence results kept (oldest dropped)
   // The text of trajectory arrays kept for the answers that repeat them (api/array_text_cache.hpp);
-  // 0 turns it off. 16 MiB holds ~14 000 arrays of 50 samples: every tic-tac-toe move's.
+  // 0 turns it off. 16 MiB holds ~11 000 arrays of 50 samples; the tic-tac-toe moves of
+  // bench/load.sh write 872 different ones (1.3 MiB, 99.9 % of lookups hit).
   std::size_t text_cache_mb = 16;
 
   std::string api_token;       // never printed; prefer MPSEQ_API_TOKEN or a file (ps shows flags)
