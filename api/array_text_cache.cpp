@@ -44,7 +44,8 @@ void ArrayTextCache::append(std::string& out, const double* values, std::size_t 
   Shard& shard = shards_[h % kShards];
   {
     const std::lock_guard lock(shard.mutex);
-    if (const auto it = shard.entries.find(h); it != shard.entries.end() && same_bits(it->second.values, values, n)) {
+    if (const auto it = shard.entries.find(h);
+        it != shard.entries.end() && same_bits(it->second.values, values, n)) {
       out += it->second.text;
       hits_.fetch_add(1, std::memory_order_relaxed);
       return;

@@ -3,7 +3,7 @@
 // free takes the arena's lock. An evaluation frees hundreds of same-sized Eigen temporaries, and the
 // connection threads free what the pool threads allocated, so under load the arenas' locks and
 // their consolidation were a tenth of a move's server time. 200 per size cut a move's server CPU by
-// 10–25 % at 32 connections (bench/RESULTS.md), for half a MiB more resident memory. The count is a
+// 5–25 % at 32 connections (bench/RESULTS.md), for half a MiB more resident memory. The count is a
 // tunable glibc reads only at start (GLIBC_TUNABLES; there is no mallopt for it), so `serve`
 // re-executes itself once with it set, unless the operator set a tcache count of their own.
 namespace mpseq::server {
