@@ -11,7 +11,9 @@ namespace mpseq::server {
 inline constexpr int kTcacheCount = 200;
 
 // Before anything else in main: returns only when no re-execution is needed or it failed (the
-// server then runs with glibc's defaults). MPSEQ_MALLOC_TUNING=off turns it off.
+// server then runs with glibc's defaults). MPSEQ_MALLOC_TUNING=off turns it off; set it when
+// running `serve` under valgrind, which does not follow the re-execution without
+// --trace-children=yes.
 void tune_malloc(int argc, char** argv);
 
 // What the running process has, for the configuration logged at start ("glibc default", or the value).
