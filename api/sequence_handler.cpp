@@ -10,14 +10,20 @@ namespace mpseq::api {
 
 SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context,
                                const std::string& request_id, JsonWriter* into) {
-  SequenceAnswer answer;
   auto job = sequence_job_from_json(body, context);
   if (!job) {
+    SequenceAnswer answer;
     answer.problem = problem(job.error(), request_id);
     return answer;
   }
+  return answer_sequence(*job, context, request_id, into);
+}
+
+SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
+                               JsonWriter* into) {
+  SequenceAnswer answer;
   const evaluation::Control control{context.cancel, context.progress};
-  auto result = evaluation::evaluate(*job->grammar, *job->library, job->request, control);
+  auto result = evaluation::evaluate(*job.grammar, *job.library, job.request, control);
   if (!result) {
     answer.problem = problem(result.error(), request_id);
     return answer;
@@ -25,9 +31,9 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
   answer.ok = true;
   answer.outcome = evaluation::to_string(result->status);
   if (into)
-    write_sequence_result(*into, *result, *job, context.text_cache);
+    write_sequence_result(*into, *result, job, context.text_cache);
   else
-    answer.result = sequence_result_text(*result, *job, context.text_cache);
+    answer.result = sequence_result_text(*result, job, context.text_cache);
   return answer;
 }
 

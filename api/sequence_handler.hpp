@@ -6,6 +6,7 @@
 
 #include "api/handler.hpp"
 #include "api/json_writer.hpp"
+#include "api/sequence_json.hpp"
 
 namespace mpseq::api {
 
@@ -24,6 +25,9 @@ struct SequenceAnswer {
   Response problem;
 };
 SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id,
+                               JsonWriter* into = nullptr);
+// The same for a job already read (or built in code and checked: api/sequence_json.hpp).
+SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
                                JsonWriter* into = nullptr);
 
 }  // namespace mpseq::api

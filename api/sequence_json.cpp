@@ -308,7 +308,19 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
   }
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
+  return checked_job(std::move(job));
+}
 
+Expected<void> read_job_options(const json& options, SequenceJob& job) {
+  Reader reader;
+  read_options(options, job.request.options, job.report_elapsed, reader);
+  if (!reader.problems.empty())
+    return Error::invalid("the sequence request is invalid", std::move(reader.problems));
+  return {};
+}
+
+Expected<SequenceJob> checked_job(SequenceJob job) {
+  const evaluation::Request& r = job.request;
   // Grammar and library against each other, and the request against both.
   std::vector<Problem> problems;
   for (const auto& p : evaluation::check_compatibility(*job.grammar, *job.library)) {

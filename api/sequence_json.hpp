@@ -29,4 +29,11 @@ struct SequenceJob {
 // Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").
 Expected<SequenceJob> sequence_job_from_json(const nlohmann::json& body, const Context& context);
 
+// For a job built in code (the tic-tac-toe move), the two parts of sequence_job_from_json that are
+// not about its resources and points: a request's "options" object read into the job (problems at
+// /options/...), and the checks that end every job (the grammar and library against each other,
+// the request against both).
+Expected<void> read_job_options(const nlohmann::json& options, SequenceJob& job);
+Expected<SequenceJob> checked_job(SequenceJob job);
+
 }  // namespace mpseq::api

@@ -11,8 +11,10 @@
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
 #include "api/json_writer.hpp"
+#include "api/library_json.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_handler.hpp"
+#include "api/sequence_json.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 
@@ -123,15 +125,66 @@ Expected<MoveRequest> read_move(const json& body, const ttt::Layout& layout) {
   return move;
 }
 
-// The grammar and library: by name from the catalog, else the example compiled in, inline.
-Expected<std::pair<json, json>> resources(const Context& ctx) {
-  if (ctx.catalog && ctx.catalog->grammar(kExampleName) && ctx.catalog->library(kExampleName))
-    return std::pair<json, json>{kExampleName, kExampleName};
-  auto spec = read_grammar_spec(tictactoe_example::grammar_text());
-  json library = json::parse(tictactoe_example::library_json(), nullptr, false);
-  if (!spec || library.is_discarded())
-    return Error{ErrorCode::internal, "the compiled-in tic-tac-toe example does not load", {}};
-  return std::pair<json, json>{grammar_to_json(*spec), std::move(library)};
+struct Resources {
+  std::shared_ptr<const grammar::Grammar> grammar;
+  std::shared_ptr<const primitives::Library> library;
+};
+
+// The grammar and library: by name from the catalog, else the example compiled in (loaded once).
+Expected<Resources> resources(const Context& ctx) {
+  if (ctx.catalog) {
+    auto g = ctx.catalog->grammar(kExampleName);
+    auto l = ctx.catalog->library(kExampleName);
+    if (g && l) return Resources{std::move(g), std::move(l)};
+  }
+  static const Expected<Resources> compiled_in = []() -> Expected<Resources> {
+    const Error broken{ErrorCode::internal, "the compiled-in tic-tac-toe example does not load", {}};
+    auto g = load_grammar(tictactoe_example::grammar_text());
+    const json library = json::parse(tictactoe_example::library_json(), nullptr, false);
+    if (!g || library.is_discarded()) return broken;
+    auto l = library_from_json(library);
+    if (!l) return broken;
+    return Resources{std::move(g).value(), std::move(l).value()};
+  }();
+  return compiled_in;
+}
+
+// The sequence request of a move, as POST /v1/sequences would read it from {"grammar": "tictactoe",
+// "library": "tictactoe", "transition": home, "targets": {"field": [field], "stone": [stone]},
+// "mode": "sample", "n": 1, "seed": seed, "options": options} (targets in that order, a JSON
+// object's), built without that JSON. tests/tasks/tictactoe_handlers_test.cpp holds the two equal.
+Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, const ttt::Stone& stone,
+                               const ttt::LabelledLocation& field, const MoveRequest& m) {
+  SequenceJob job;
+  job.grammar = std::move(resources.grammar);
+  job.library = std::move(resources.library);
+  const auto& dims = job.library->dims;
+  std::vector<Problem> problems;
+  const auto point = [&](json p, const std::string& where, primitives::Point& out) {
+    auto read = point_from_json(p, dims, where);
+    if (read) {
+      out = std::move(read).value();
+    } else {
+      for (const auto& problem : read.error().problems) problems.push_back(problem);
+      if (read.error().problems.empty()) problems.push_back({where, read.error().message});
+    }
+  };
+  evaluation::Request& r = job.request;
+  json home = point_json(layout.home.at);
+  home["gripper"] = layout.home.gripper;
+  point(std::move(home), "/transition", r.transition);
+  evaluation::Target field_target{{}, field.label}, stone_target{{}, stone.label};
+  point(point_json(field.at), "/targets/field/0/point", field_target.point);
+  point(point_json(stone.at), "/targets/stone/0/point", stone_target.point);
+  r.targets.push_back({"field", {std::move(field_target)}});
+  r.targets.push_back({"stone", {std::move(stone_target)}});
+  r.mode = evaluation::Mode::sample;
+  r.n = 1;
+  r.seed = m.seed;
+  if (!problems.empty()) return Error::invalid("the sequence request is invalid", std::move(problems));
+  if (!m.options.empty())
+    if (auto read = read_job_options(m.options, job); !read) return read.error();
+  return checked_job(std::move(job));
 }
 
 }  // namespace
@@ -167,22 +220,11 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
 
   const ttt::Stone& stone = *layout.stone(chosen->stone);
   const ttt::LabelledLocation& field = layout.fields[chosen->field];
-  json home = point_json(layout.home.at);
-  home["gripper"] = layout.home.gripper;
-  json sequence_request = {{"grammar", named->first},
-                           {"library", named->second},
-                           {"transition", home},
-                           {"viapoints", json::array()},
-                           {"targets",
-                            {{"stone", {{{"point", point_json(stone.at)}, {"label", stone.label}}}},
-                             {"field", {{{"point", point_json(field.at)}, {"label", field.label}}}}}},
-                           {"mode", "sample"},
-                           {"n", 1},
-                           {"seed", m.seed}};
-  if (!m.options.empty()) sequence_request["options"] = m.options;
+  auto job = move_job(*named, layout, stone, field, m);
+  if (!job) return problem(job.error(), request.request_id);
 
   // Members in name order, as a json object has them; the sequence is written in its place by the
-  // sequence writer (no copy of its text). The request stays a JSON value: no text round trip.
+  // sequence writer (no copy of its text).
   JsonWriter out(512);
   out.begin_object();
   out.key("board");
@@ -192,7 +234,7 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
   out.key("outcome");
   out.value(ttt::to_string(chosen->after.outcome()));
   out.key("sequence");
-  auto sequence = answer_sequence(sequence_request, ctx, request.request_id, &out);
+  auto sequence = answer_sequence(*job, ctx, request.request_id, &out);
   if (!sequence.ok) return sequence.problem;
   out.key("stone");
   out.value(chosen->stone);

@@ -92,7 +92,7 @@ TEST(TicTacToeHandlers, MoveUsesTheCatalogsGrammarAndLibraryByName) {
   const json answer = json::parse(r.body);
   expect_consistent_move(body, answer);
   EXPECT_EQ(answer["field"], 8) << "the only move that blocks X's diagonal";
-  EXPECT_GT(catalog.lookups, 2) << "the handler and the sequence evaluation both asked the catalog";
+  EXPECT_EQ(catalog.lookups, 2) << "the grammar and the library, each looked up once";
   // The same move without the catalog (the compiled-in files) gives the same sequence.
   EXPECT_TRUE(json::parse(move(body).body)["sequence"]["sequences"] == answer["sequence"]["sequences"]);
 }
@@ -166,6 +166,21 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
   EXPECT_GT(cache.stats().entries, 0u);
 }
 
+// The example compiled in and the same example stored under its name give the same answer.
+TEST(TicTacToeHandlers, TheCompiledInExampleAnswersAsTheStoredOne) {
+  ExampleCatalog catalog;
+  api::Context stored;
+  stored.catalog = &catalog;
+  for (const char* board : {"X........", "X.O.X....", "XO..X...."})
+    for (const std::uint64_t seed : {1u, 7u}) {
+      const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+      const auto compiled_in = move(body);
+      const auto by_name = move(body, stored);
+      ASSERT_EQ(compiled_in.status, 200) << compiled_in.body;
+      EXPECT_EQ(compiled_in.body, by_name.body) << board << " seed " << seed;
+    }
+}
+
 TEST(TicTacToeHandlers, EveryStoneCanBeTheOneTaken) {
   std::set<std::string> seen;
   for (const char* s : {"0", "1", "2", "3", "4"}) {
@@ -215,6 +230,19 @@ TEST(TicTacToeHandlers, FinishedImpossibleAndMalformedBoardsAre4xxWithTheReason)
   expect_problem({{"board", "X........"}, {"stones", {"9"}}}, 422, "not a stone", "/stones/0");
   expect_problem({{"board", "X........"}, {"stones", json::array()}}, 409, "no stone", "/stones");
   expect_problem({{"board", "X........"}, {"colour", "red"}}, 422, "unknown member", "/colour");
+  expect_problem({{"board", "X........"}, {"options", 3}}, 422, "must be an object", "/options");
+  // The options are a sequence request's, read by the same code, with the same pointers.
+  const auto option_problem = [](const json& options, const std::string& words, const std::string& pointer) {
+    const auto r = move({{"board", "X........"}, {"options", options}});
+    EXPECT_EQ(r.status, 422) << r.body;
+    const json p = json::parse(r.body);
+    ASSERT_FALSE(p["errors"].empty()) << r.body;
+    EXPECT_EQ(p["errors"][0]["pointer"], pointer) << r.body;
+    EXPECT_NE(p["errors"][0]["message"].get<std::string>().find(words), std::string::npos) << r.body;
+  };
+  option_problem({{"bogus", 1}}, "unknown option", "/options/bogus");
+  option_problem({{"trajectory_samples", -1}}, "at least 0", "/options/trajectory_samples");
+  option_problem({{"k_sigma", 0}}, "> 0", "/options/k_sigma");
   api::Request truncated;
   truncated.body = "{\"board\": ";
   const auto r = api::handle_tictactoe_move(truncated, {});
