@@ -14,10 +14,10 @@ Response handle_sequence(const Request& request, const Context& context);
 // The same for a body already parsed (the HTTP service parses it once to validate it).
 Response handle_sequence(const nlohmann::json& body, const Context& context, const std::string& request_id);
 
-// The same for a caller that holds the request as JSON and embeds the answer in its own (the
-// tic-tac-toe move): no text round trip of the request. `ok` false: `problem` is the 4xx answer.
-// With `into`, the answer is written there as its next value (nothing is written on failure) and
-// `result` stays empty: a 54 KB answer is not copied into the caller's text.
+// The same for a caller that embeds the answer in its own (the tic-tac-toe move, from a job it
+// built: the second overload). `ok` false: `problem` is the 4xx answer. With `into`, the answer is
+// written there as its next value (nothing is written on failure) and `result` stays empty: a
+// 54 KB answer is not copied into the caller's text.
 struct SequenceAnswer {
   bool ok = false;
   std::string result;  // JSON text (api/sequence_result_text.hpp), unless written `into`

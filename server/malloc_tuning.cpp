@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 
 namespace mpseq::server {
@@ -24,11 +25,17 @@ void tune_malloc(int argc, char** argv) {
   if (const char* off = std::getenv("MPSEQ_MALLOC_TUNING"); off && std::strcmp(off, "off") == 0) return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   if (sets_tcache_count(tunables)) return;  // the operator's choice
-  std::string value = tunables && *tunables ? std::string(tunables) + ":" : std::string();
+  const std::optional<std::string> before = tunables ? std::optional<std::string>(tunables) : std::nullopt;
+  std::string value = before && !before->empty() ? *before + ":" : std::string();
   value += "glibc.malloc.tcache_count=" + std::to_string(kTcacheCount);
-  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0 || setenv(kMarker, "1", 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  // Still here: the re-execution failed; run untuned and say so in the configuration.
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0 && setenv(kMarker, "1", 1) == 0)
+    execv("/proc/self/exe", argv);
+  // Still here: the re-execution failed. Run untuned, with the environment as it was, so the
+  // configuration line says "glibc default" rather than a count this process never read.
+  if (before)
+    setenv("GLIBC_TUNABLES", before->c_str(), 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
   unsetenv(kMarker);
 #else
   (void)argc;

@@ -633,6 +633,13 @@ TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
     auto h = c.Get("/healthz");
     ASSERT_TRUE(h);
     EXPECT_EQ(h->status, 200);
+    // The process serving is the re-executed one (same pid), with the count in its environment.
+    const std::string environ = read_file("/proc/" + std::to_string(server.pid()) + "/environ");
+    const bool tuned_here = environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos;
+    EXPECT_EQ(tuned_here, env.empty()) << "re-executed only when neither the operator nor the switch said otherwise";
+    if (env.empty()) {
+      EXPECT_NE(environ.find("GLIBC_TUNABLES=glibc.malloc.tcache_count=200"), std::string::npos);
+    }
     EXPECT_EQ(server.terminate(), 0) << server.log();
     EXPECT_NE(server.log().find(expected), std::string::npos) << server.log();
     std::filesystem::remove_all(dir);
