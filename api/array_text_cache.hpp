@@ -7,29 +7,20 @@
 // function of the bits, so an answer built from the cache is byte for byte the one written afresh;
 // continuous scenes, where arrays never recur, pay a hash and a bounded insertion per array.
 //
-// Thread-safe: shards, each a mutex over a map and its insertion order; when a shard is full its
-// oldest arrays go first. The capacity counts the numbers, their text and a per-entry overhead.
-#include <array>
-#include <atomic>
+// Thread-safe and bounded (engine/core/bounded_memo.hpp): when full, the oldest arrays go first. The
+// capacity counts the numbers, their text and a per-entry overhead.
 #include <cstddef>
 #include <cstdint>
-#include <deque>
-#include <mutex>
 #include <string>
-#include <unordered_map>
 #include <vector>
+
+#include "engine/core/bounded_memo.hpp"
 
 namespace mpseq::api {
 
 class ArrayTextCache {
  public:
-  struct Stats {
-    std::uint64_t hits = 0;
-    std::uint64_t misses = 0;
-    std::uint64_t evictions = 0;
-    std::size_t entries = 0;
-    std::size_t bytes = 0;
-  };
+  using Stats = MemoStats;
 
   // The key of an array: a hash of its bits; equal hashes are told apart by comparing the bits.
   using Hash = std::uint64_t (*)(const double* values, std::size_t n);
@@ -44,7 +35,7 @@ class ArrayTextCache {
   void append(std::string& out, const double* values, std::size_t n);
 
   Stats stats() const;
-  std::size_t capacity_bytes() const { return capacity_bytes_; }
+  std::size_t capacity_bytes() const { return memo_.capacity_bytes(); }
 
   // What an entry is charged beyond its numbers and text (map node, order slot, allocations).
   static constexpr std::size_t kEntryOverhead = 96;
@@ -54,21 +45,10 @@ class ArrayTextCache {
     std::vector<double> values;
     std::string text;
   };
-  struct Shard {
-    mutable std::mutex mutex;
-    std::unordered_map<std::uint64_t, Entry> entries;  // by the bits' hash
-    std::deque<std::uint64_t> order;                   // hashes, oldest first
-    std::size_t bytes = 0;
-  };
-  static constexpr std::size_t kShards = 16;
 
-  std::size_t shard_capacity() const { return capacity_bytes_ / kShards; }
-
-  std::size_t capacity_bytes_;
   std::size_t max_length_;
   Hash hash_;
-  std::array<Shard, kShards> shards_;
-  std::atomic<std::uint64_t> hits_{0}, misses_{0}, evictions_{0};
+  BoundedMemo<Entry> memo_;
 };
 
 }  // namespace mpseq::api

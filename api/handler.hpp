@@ -13,6 +13,10 @@
 #include "engine/grammar/grammar.hpp"
 #include "engine/primitives/library.hpp"
 
+namespace mpseq::primitives {
+class AdaptationCache;
+}
+
 namespace mpseq::api {
 
 class ArrayTextCache;
@@ -52,6 +56,7 @@ struct Context {
   const std::atomic<bool>* cancel = nullptr;   // set by the transport when the client is gone
   std::atomic<std::uint64_t>* progress = nullptr;  // evaluations so far, for job status; may be null
   ArrayTextCache* text_cache = nullptr;  // a server's shared text of recurring arrays; may be null
+  primitives::AdaptationCache* adaptations = nullptr;  // a server's shared adaptations; may be null
 };
 
 }  // namespace mpseq::api

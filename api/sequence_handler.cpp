@@ -22,7 +22,7 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
 SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
                                JsonWriter* into) {
   SequenceAnswer answer;
-  const evaluation::Control control{context.cancel, context.progress};
+  const evaluation::Control control{context.cancel, context.progress, context.adaptations};
   auto result = evaluation::evaluate(*job.grammar, *job.library, job.request, control);
   if (!result) {
     answer.problem = problem(result.error(), request_id);

@@ -16,6 +16,7 @@
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/evaluation/evaluate.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "engine/primitives/promp.hpp"
 #include "tests/support/example_catalog.hpp"
 #include "tests/support/pick_and_place.hpp"  // the grammar (4) fixture the tests use
@@ -165,8 +166,11 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 void BM_TicTacToeMoveHandler(benchmark::State& state) {
   static constexpr const char* kBoards[] = {"X........", "....X....", "X...O...X", "X.O.X....", "..X.O.X..", "XO..X...."};
   const testing::ExampleCatalog catalog;
+  // 0: no cache; 1: the text cache; 2: the text and adaptation caches, as `serve` runs by default.
   api::ArrayTextCache cache(16 << 20);
-  api::Context context{&catalog, nullptr, nullptr, state.range(0) != 0 ? &cache : nullptr};
+  primitives::AdaptationCache adaptations(64 << 20);
+  api::Context context{&catalog, nullptr, nullptr, state.range(0) >= 1 ? &cache : nullptr,
+                       state.range(0) >= 2 ? &adaptations : nullptr};
   api::Request request;
   std::uint64_t seed = 0;
   const auto next = [&] {
@@ -185,8 +189,8 @@ void BM_TicTacToeMoveHandler(benchmark::State& state) {
   }
   state.counters["response_bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(BM_TicTacToeMoveHandler)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_TicTacToeMoveHandler)->Arg(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TicTacToeMoveHandler)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TicTacToeMoveHandler)->Arg(2)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);
 
 // A line world: `step` moves +1 from wherever it starts (2 dimensions, 10 basis functions), `last`
 // likewise. S -> step S | last, step consumes the waypoint target at its end and passes the

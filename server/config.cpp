@@ -39,6 +39,10 @@ void add_serve_options(CLI::App& c, ServerConfig& config) {
       ->envname("MPSEQ_MAX_SEQUENCES");
   c.add_option("--text-cache-mb", config.text_cache_mb, "MiB of trajectory text kept for answers that repeat it (0: off)")
       ->envname("MPSEQ_TEXT_CACHE_MB")->check(CLI::Range(std::size_t{0}, std::size_t{4096}));
+  c.add_option("--adaptation-cache-mb", config.adaptation_cache_mb,
+               "MiB of adapted primitives kept for evaluations that ask them again (0: off)")
+      ->envname("MPSEQ_ADAPTATION_CACHE_MB")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{4096}));
   c.add_option("--api-token", config.api_token, "bearer token for writes (prefer MPSEQ_API_TOKEN)")
       ->envname("MPSEQ_API_TOKEN");
   c.add_option("--api-token-file", config.api_token_file, "file holding the bearer token")
@@ -95,6 +99,7 @@ nlohmann::json describe(const ServerConfig& c) {
           {"drain_timeout_s", c.drain_timeout_s},
           {"max_sequences", c.max_sequences},
           {"text_cache_mb", c.text_cache_mb},
+          {"adaptation_cache_mb", c.adaptation_cache_mb},
           {"api_token", c.api_token.empty() ? "" : "<redacted>"},
           {"api_token_file", c.api_token_file},
           {"auth_reads", c.auth_reads},

@@ -35,6 +35,10 @@ struct ServerConfig {
   // 0 turns it off. 16 MiB holds ~11 000 arrays of 50 samples; the tic-tac-toe moves of
   // bench/load.sh write 872 different ones (1.3 MiB, 99.9 % of lookups hit).
   std::size_t text_cache_mb = 16;
+  // Reach, conditioning and trajectory answers kept for the evaluations that ask them again
+  // (engine/primitives/adaptation_cache.hpp); 0 turns it off. A conditioned primitive of the
+  // tic-tac-toe library is ~13 KiB; bench/load.sh's moves keep ~2 MiB.
+  std::size_t adaptation_cache_mb = 64;
 
   std::string api_token;       // never printed; prefer MPSEQ_API_TOKEN or a file (ps shows flags)
   std::string api_token_file;

@@ -56,40 +56,50 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Help("Asynchronous sequence jobs not finished")
                .Register(*registry_)
                .Add({});
-  auto& lookups = prometheus::BuildCounter()
-                      .Name("mpseq_text_cache_lookups_total")
-                      .Help("Trajectory arrays looked up in the text cache, by result")
-                      .Register(*registry_);
-  text_cache_hits_ = &lookups.Add({{"result", "hit"}});
-  text_cache_misses_ = &lookups.Add({{"result", "miss"}});
-  text_cache_evictions_ = &prometheus::BuildCounter()
-                               .Name("mpseq_text_cache_evictions_total")
-                               .Help("Arrays dropped from the full text cache")
-                               .Register(*registry_)
-                               .Add({});
-  text_cache_bytes_ = &prometheus::BuildGauge()
-                           .Name("mpseq_text_cache_bytes")
-                           .Help("Bytes the text cache holds (numbers, text and overhead)")
-                           .Register(*registry_)
-                           .Add({});
-  text_cache_entries_ = &prometheus::BuildGauge()
-                             .Name("mpseq_text_cache_entries")
-                             .Help("Arrays the text cache holds")
-                             .Register(*registry_)
-                             .Add({});
+  text_cache_ = memo_metrics("text_cache", "Trajectory arrays looked up in the text cache", "Arrays");
+  adaptation_cache_ =
+      memo_metrics("adaptation_cache",
+                   "Reach, conditioning and trajectory answers looked up in the adaptation cache", "Answers");
 }
 
-void Metrics::set_text_cache(const api::ArrayTextCache::Stats& stats) {
-  const std::lock_guard lock(text_cache_mutex_);
+Metrics::MemoMetrics Metrics::memo_metrics(const std::string& name, const std::string& what,
+                                           const std::string& entries) {
+  auto& lookups = prometheus::BuildCounter()
+                      .Name("mpseq_" + name + "_lookups_total")
+                      .Help(what + ", by result")
+                      .Register(*registry_);
+  MemoMetrics m{};
+  m.hits = &lookups.Add({{"result", "hit"}});
+  m.misses = &lookups.Add({{"result", "miss"}});
+  m.evictions = &prometheus::BuildCounter()
+                     .Name("mpseq_" + name + "_evictions_total")
+                     .Help(entries + " dropped from the full " + name)
+                     .Register(*registry_)
+                     .Add({});
+  m.bytes = &prometheus::BuildGauge()
+                 .Name("mpseq_" + name + "_bytes")
+                 .Help("Bytes the " + name + " holds (inputs, answers and overhead)")
+                 .Register(*registry_)
+                 .Add({});
+  m.entries = &prometheus::BuildGauge()
+                   .Name("mpseq_" + name + "_entries")
+                   .Help(entries + " the " + name + " holds")
+                   .Register(*registry_)
+                   .Add({});
+  return m;
+}
+
+void Metrics::set_memo(MemoMetrics& m, const MemoStats& stats) {
+  const std::lock_guard lock(memo_mutex_);
   const auto advance = [](prometheus::Counter& c, std::uint64_t now, std::uint64_t& seen) {
     if (now > seen) c.Increment(static_cast<double>(now - seen));
     seen = now;
   };
-  advance(*text_cache_hits_, stats.hits, text_cache_seen_.hits);
-  advance(*text_cache_misses_, stats.misses, text_cache_seen_.misses);
-  advance(*text_cache_evictions_, stats.evictions, text_cache_seen_.evictions);
-  text_cache_bytes_->Set(static_cast<double>(stats.bytes));
-  text_cache_entries_->Set(static_cast<double>(stats.entries));
+  advance(*m.hits, stats.hits, m.seen.hits);
+  advance(*m.misses, stats.misses, m.seen.misses);
+  advance(*m.evictions, stats.evictions, m.seen.evictions);
+  m.bytes->Set(static_cast<double>(stats.bytes));
+  m.entries->Set(static_cast<double>(stats.entries));
 }
 
 void Metrics::observe_request(const std::string& route, const std::string& method, int status, double seconds) {

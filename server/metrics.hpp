@@ -11,7 +11,7 @@
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
 
-#include "api/array_text_cache.hpp"
+#include "engine/core/bounded_memo.hpp"
 
 namespace mpseq::server {
 
@@ -27,8 +27,10 @@ class Metrics {
   prometheus::Gauge& requests_in_flight() { return *in_flight_; }
   prometheus::Gauge& jobs_active() { return *jobs_; }
   void set_resources(const std::string& kind, double count);
-  // The trajectory text cache as of now (its counters advance by what happened since the last call).
-  void set_text_cache(const api::ArrayTextCache::Stats& stats);
+  // The trajectory text cache and the adaptation cache as of now (their counters advance by what
+  // happened since the last call).
+  void set_text_cache(const MemoStats& stats) { set_memo(text_cache_, stats); }
+  void set_adaptation_cache(const MemoStats& stats) { set_memo(adaptation_cache_, stats); }
   // Prometheus text exposition format 0.0.4.
   std::string serialize() const;
 
@@ -43,13 +45,21 @@ class Metrics {
   prometheus::Gauge* running_;
   prometheus::Gauge* in_flight_;
   prometheus::Gauge* jobs_;
-  prometheus::Counter* text_cache_hits_;
-  prometheus::Counter* text_cache_misses_;
-  prometheus::Counter* text_cache_evictions_;
-  prometheus::Gauge* text_cache_bytes_;
-  prometheus::Gauge* text_cache_entries_;
-  std::mutex text_cache_mutex_;
-  api::ArrayTextCache::Stats text_cache_seen_;  // what the counters hold
+  // One BoundedMemo's lookups, evictions, bytes and entries: mpseq_<name>_...
+  struct MemoMetrics {
+    prometheus::Counter* hits;
+    prometheus::Counter* misses;
+    prometheus::Counter* evictions;
+    prometheus::Gauge* bytes;
+    prometheus::Gauge* entries;
+    MemoStats seen;  // what the counters hold
+  };
+  MemoMetrics memo_metrics(const std::string& name, const std::string& what, const std::string& entries);
+  void set_memo(MemoMetrics& m, const MemoStats& stats);
+
+  MemoMetrics text_cache_;
+  MemoMetrics adaptation_cache_;
+  std::mutex memo_mutex_;
 };
 
 }  // namespace mpseq::server

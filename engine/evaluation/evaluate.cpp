@@ -171,9 +171,13 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
         std::move(problems));
 
   Budget budget(request.options, control);
-  SearchModel model{grammar, library,
-                    request, {request.options.k_sigma, request.options.metric},
-                    {},      roots_of(grammar, request)};
+  SearchModel model{grammar,
+                    library,
+                    request,
+                    {request.options.k_sigma, request.options.metric},
+                    {},
+                    roots_of(grammar, request),
+                    control.adaptations};
   model.terminals.resize(grammar.symbol_count());
   for (auto t : grammar.terminals()) {
     TerminalModel& tm = model.terminals[t];

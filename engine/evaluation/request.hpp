@@ -9,6 +9,10 @@
 #include "engine/primitives/point.hpp"
 #include "engine/primitives/primitive.hpp"
 
+namespace mpseq::primitives {
+class AdaptationCache;
+}
+
 namespace mpseq::evaluation {
 
 // A point a primitive should pass, with an optional human label ("4" for stone 4).
@@ -47,10 +51,13 @@ struct Request {
   Options options;
 };
 
-// How the caller can watch and stop an evaluation. Both may be null.
+// How the caller can watch and stop an evaluation, and what it keeps between evaluations. All may
+// be null.
 struct Control {
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<std::uint64_t>* progress = nullptr;  // symbol evaluations so far
+  // Reach, conditioning and trajectories answered before (same bits as computing them again).
+  primitives::AdaptationCache* adaptations = nullptr;
 };
 
 }  // namespace mpseq::evaluation

@@ -116,8 +116,8 @@ Search::Advance Search::advance(Partial& p) {
     if (!budget_.spend()) return Advance::stopped;
     TerminalRun run;
     AttributeState next = p.state;
-    const TerminalOutcome outcome =
-        run_terminal(model_.terminals[c.symbol], c.symbol, request, model_.reach, next, run);
+    const TerminalOutcome outcome = run_terminal(model_.terminals[c.symbol], c.symbol, request, model_.reach,
+                                                 model_.adaptations, next, run);
     stats_.conditionings += outcome.conditionings;
     if (outcome.miss) explanation_.viapoint_missed(c.symbol, *outcome.miss);
     if (!outcome.ok) {
@@ -360,11 +360,12 @@ Sequence Search::extract(const Partial& p) const {
       seq.terminals.push_back(ev.symbol);
       Step step = record.run.step;
       if (!step.conditioned) {
-        auto rebuilt = replay(model_.terminals[ev.symbol].primitive, record.run.recipe);
+        auto rebuilt = replay(model_.terminals[ev.symbol].primitive, record.run.recipe, model_.adaptations);
         if (rebuilt) step.conditioned = std::move(rebuilt).value();
       }
       if (step.conditioned && request.options.trajectory_samples > 0)
-        step.trajectory = step.conditioned->trajectory(request.options.trajectory_samples);
+        step.trajectory =
+            primitives::trajectory(model_.adaptations, step.conditioned, request.options.trajectory_samples);
       seq.steps.push_back(std::move(step));
     }
     seq.tree.push_back(std::move(node));

@@ -28,6 +28,7 @@ struct SearchModel {
   primitives::ReachOptions reach;
   std::vector<TerminalModel> terminals;  // per symbol (empty primitive for nonterminals)
   std::vector<grammar::SymbolId> roots;  // start symbols, tried in this order
+  primitives::AdaptationCache* adaptations = nullptr;  // Control::adaptations
 };
 
 class Search {

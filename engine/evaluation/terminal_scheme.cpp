@@ -4,9 +4,9 @@ namespace mpseq::evaluation {
 
 namespace {
 
-bool condition_on(primitives::PrimitivePtr& current, const primitives::Point& point, double phase,
-                  TerminalRun& run, TerminalOutcome& outcome) {
-  auto next = current->condition(point, phase);
+bool condition_on(primitives::AdaptationCache* cache, primitives::PrimitivePtr& current,
+                  const primitives::Point& point, double phase, TerminalRun& run, TerminalOutcome& outcome) {
+  auto next = primitives::condition(cache, current, point, phase);
   ++outcome.conditionings;
   if (!next) {
     outcome.failure.assertion = Failure::Assertion::condition;
@@ -22,7 +22,8 @@ bool condition_on(primitives::PrimitivePtr& current, const primitives::Point& po
 }  // namespace
 
 TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbol, const Request& request,
-                             const primitives::ReachOptions& reach, AttributeState& state, TerminalRun& run) {
+                             const primitives::ReachOptions& reach, primitives::AdaptationCache* cache,
+                             AttributeState& state, TerminalRun& run) {
   TerminalOutcome outcome;
   run.recipe.clear();
   primitives::PrimitivePtr current = model.primitive;
@@ -31,7 +32,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   const auto start = state.transition;  // kept alive: state.transition is replaced at the end
   const primitives::Point& transition = *start;
   if (transition.size() > 0) {
-    const primitives::Reach r = current->reach(transition, 0.0, reach);
+    const primitives::Reach r = primitives::reach(cache, current, transition, 0.0, reach);
     if (!r.reachable) {
       outcome.failure.assertion = Failure::Assertion::reachable_transition;
       outcome.failure.point = transition;
@@ -39,7 +40,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
       return outcome;
     }
     if (request.options.condition_on_transition &&
-        !condition_on(current, transition, 0.0, run, outcome))
+        !condition_on(cache, current, transition, 0.0, run, outcome))
       return outcome;
   }
 
@@ -55,7 +56,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
     const auto& list = request.targets[static_cast<std::size_t>(key)];
     const std::uint32_t index = state.targets_consumed(static_cast<std::size_t>(key));
     const Target& target = list.points[index];
-    const primitives::Reach r = current->reach(target.point, std::nullopt, reach);
+    const primitives::Reach r = primitives::reach(cache, current, target.point, std::nullopt, reach);
     if (!r.reachable) {
       outcome.failure.assertion = Failure::Assertion::reachable_target;
       outcome.failure.key = key;
@@ -64,7 +65,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
       outcome.failure.reach = r;
       return outcome;
     }
-    if (!condition_on(current, target.point, r.phase, run, outcome)) {
+    if (!condition_on(cache, current, target.point, r.phase, run, outcome)) {
       outcome.failure.key = key;
       outcome.failure.index = static_cast<int>(index);
       return outcome;
@@ -77,9 +78,9 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   // 3. The first via-point is optional: passed when reachable, else left for a later primitive.
   if (state.viapoints_used < request.viapoints.size()) {
     const Target& via = request.viapoints[state.viapoints_used];
-    const primitives::Reach r = current->reach(via.point, std::nullopt, reach);
+    const primitives::Reach r = primitives::reach(cache, current, via.point, std::nullopt, reach);
     if (r.reachable) {
-      if (!condition_on(current, via.point, r.phase, run, outcome)) {
+      if (!condition_on(cache, current, via.point, r.phase, run, outcome)) {
         outcome.failure.index = static_cast<int>(state.viapoints_used);
         return outcome;
       }
@@ -103,10 +104,11 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
 }
 
 Expected<primitives::PrimitivePtr> replay(const primitives::PrimitivePtr& base,
-                                          const std::vector<Conditioning>& recipe) {
+                                          const std::vector<Conditioning>& recipe,
+                                          primitives::AdaptationCache* cache) {
   primitives::PrimitivePtr current = base;
   for (const auto& c : recipe) {
-    auto next = current->condition(c.point, c.phase);
+    auto next = primitives::condition(cache, current, c.point, c.phase);
     if (!next) return next.take_error();
     current = std::move(next).value();
   }

@@ -13,6 +13,7 @@
 #include "engine/evaluation/request.hpp"
 #include "engine/evaluation/result.hpp"
 #include "engine/grammar/grammar.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "engine/primitives/library.hpp"
 
 namespace mpseq::evaluation {
@@ -57,11 +58,14 @@ struct TerminalOutcome {
 };
 
 // Runs scheme (10) for terminal `symbol` from `state`; on success updates `state` and fills `run`.
+// Reach and conditioning go through `cache` when it is not null.
 TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbol, const Request& request,
-                             const primitives::ReachOptions& reach, AttributeState& state, TerminalRun& run);
+                             const primitives::ReachOptions& reach, primitives::AdaptationCache* cache,
+                             AttributeState& state, TerminalRun& run);
 
 // Rebuilds the conditioned primitive of a step from its recipe (the same operations, so the same bits).
 Expected<primitives::PrimitivePtr> replay(const primitives::PrimitivePtr& base,
-                                          const std::vector<Conditioning>& recipe);
+                                          const std::vector<Conditioning>& recipe,
+                                          primitives::AdaptationCache* cache = nullptr);
 
 }  // namespace mpseq::evaluation

@@ -75,7 +75,11 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
       auth_(config.api_token),
       cors_(config.cors_origins),
       static_files_(config.web_dir),
-      text_cache_(config.text_cache_mb > 0 ? std::make_unique<api::ArrayTextCache>(config.text_cache_mb << 20) : nullptr) {
+      text_cache_(config.text_cache_mb > 0 ? std::make_unique<api::ArrayTextCache>(config.text_cache_mb << 20)
+                                           : nullptr),
+      adaptations_(config.adaptation_cache_mb > 0
+                       ? std::make_unique<primitives::AdaptationCache>(config.adaptation_cache_mb << 20)
+                       : nullptr) {
   add_routes();
 }
 
@@ -118,6 +122,7 @@ void Service::add_routes() {
     }
     metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
     if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
+    if (adaptations_) metrics_.set_adaptation_cache(adaptations_->stats());
     HttpResponse res;
     res.status = 200;
     res.content_type = "text/plain; version=0.0.4; charset=utf-8";
@@ -250,8 +255,10 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   auto future = task->done.get_future();
   api::ResourceStore* store = store_;
   api::ArrayTextCache* cache = text_cache_.get();
-  const auto submitted = pool_.try_submit([task, work = std::move(work), store, cache, request_id] {
-    api::Context context{store, &task->cancel, &task->progress, cache};
+  primitives::AdaptationCache* adaptations = adaptations_.get();
+  const auto submitted = pool_.try_submit([task, work = std::move(work), store, cache, adaptations,
+                                           request_id] {
+    api::Context context{store, &task->cancel, &task->progress, cache, adaptations};
     try {
       task->done.set_value(work(context));
     } catch (const std::exception& e) {
@@ -335,7 +342,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   const auto submitted = pool_.try_submit([this, job, request, store, finish_body, rid] {
     job->state = Job::State::running;
     const auto start = Clock::now();
-    api::Context context{store, &job->cancel, &job->progress, text_cache_.get()};
+    api::Context context{store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get()};
     api::Response r;
     try {
       r = api::handle_sequence(*request, context, rid);

@@ -11,6 +11,7 @@
 
 #include "api/array_text_cache.hpp"
 #include "api/resource_store.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "server/config.hpp"
 #include "server/http/auth.hpp"
 #include "server/http/cors.hpp"
@@ -45,6 +46,8 @@ class Service {
   const Router& router() const { return router_; }
   // The answers' shared trajectory text; null when --text-cache-mb is 0.
   const api::ArrayTextCache* text_cache() const { return text_cache_.get(); }
+  // Adapted primitives shared between evaluations; null when --adaptation-cache-mb is 0.
+  const primitives::AdaptationCache* adaptations() const { return adaptations_.get(); }
   // Stop every running evaluation (the drain deadline passed).
   void cancel_all() { cancel_all_ = true; jobs_.cancel_all(); }
 
@@ -77,6 +80,7 @@ class Service {
   StaticFiles static_files_;
   Router router_;
   std::unique_ptr<api::ArrayTextCache> text_cache_;
+  std::unique_ptr<primitives::AdaptationCache> adaptations_;
   std::atomic<Readiness> readiness_{Readiness::starting};
   std::atomic<std::size_t> in_flight_{0};
   std::atomic<bool> cancel_all_{false};

@@ -580,20 +580,26 @@ double metric_value(const std::string& text, const std::string& series) {
   return std::stod(text.substr(at + series.size() + 2));
 }
 
-// The same move twice: the second answer's trajectories come from the text cache, the same bytes;
-// /metrics counts the lookups. With --text-cache-mb 0 nothing is kept and the answers are the same.
+// The same move twice: the second answer's trajectories come from the text cache and its
+// adaptations from the adaptation cache, the same bytes; /metrics counts the lookups. With
+// --text-cache-mb 0 --adaptation-cache-mb 0 nothing is kept and the answers are the same.
 TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
   std::string first_answer;
   for (const bool off : {false, true}) {
     const auto dir = make_temp_dir("mpseq-e2e-cache");
-    ServerProcess server(dir, off ? std::vector<std::string>{"--text-cache-mb", "0"} : std::vector<std::string>{});
+    ServerProcess server(dir,
+                         off ? std::vector<std::string>{"--text-cache-mb", "0", "--adaptation-cache-mb", "0"}
+                             : std::vector<std::string>{});
     ASSERT_TRUE(server.wait_ready()) << server.log();
     httplib::Client c("127.0.0.1", server.port());
     c.set_read_timeout(30, 0);
     const std::string body = R"({"board": "X........", "seed": 5, "options": {"report_elapsed": false}})";
+    const std::string adapt_hits = R"(mpseq_adaptation_cache_lookups_total{result="hit"})";
+    const std::string adapt_misses = R"(mpseq_adaptation_cache_lookups_total{result="miss"})";
     auto a = c.Post("/v1/tictactoe/move", body, "application/json");
+    auto between = c.Get("/metrics");
     auto b = c.Post("/v1/tictactoe/move", body, "application/json");
-    ASSERT_TRUE(a && b);
+    ASSERT_TRUE(a && b && between);
     ASSERT_EQ(a->status, 200) << a->body;
     EXPECT_EQ(b->body, a->body);
     if (first_answer.empty()) first_answer = a->body;
@@ -606,12 +612,19 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
     if (off) {
       EXPECT_EQ(hits, 0) << m->body;
       EXPECT_EQ(misses, 0) << m->body;
+      EXPECT_EQ(metric_value(m->body, adapt_hits) + metric_value(m->body, adapt_misses), 0) << m->body;
     } else {
       EXPECT_GE(hits, 40) << m->body;  // the second move's 40 arrays at least
       EXPECT_GT(misses, 0) << m->body;
       EXPECT_EQ(hits + misses, 80) << m->body;
       EXPECT_EQ(entries, misses) << m->body;
       EXPECT_GT(metric_value(m->body, "mpseq_text_cache_bytes"), 0) << m->body;
+      // The second move adapted nothing anew: every reach, conditioning and trajectory was kept.
+      EXPECT_GT(metric_value(between->body, adapt_misses), 0) << between->body;
+      EXPECT_EQ(metric_value(m->body, adapt_misses), metric_value(between->body, adapt_misses)) << m->body;
+      EXPECT_GT(metric_value(m->body, adapt_hits), metric_value(between->body, adapt_hits)) << m->body;
+      EXPECT_GT(metric_value(m->body, "mpseq_adaptation_cache_entries"), 0) << m->body;
+      EXPECT_GT(metric_value(m->body, "mpseq_adaptation_cache_bytes"), 0) << m->body;
     }
     EXPECT_EQ(server.terminate(), 0) << server.log();
     std::filesystem::remove_all(dir);

@@ -10,6 +10,7 @@
 #include "api/array_text_cache.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 #include "tests/support/example_catalog.hpp"
@@ -164,6 +165,34 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
         lookups = stats.hits + stats.misses;
       }
   EXPECT_GT(cache.stats().entries, 0u);
+}
+
+// A server shares its adaptations too: a move played before conditions nothing anew, and every
+// answer is byte for byte the one computed without either cache.
+TEST(TicTacToeHandlers, AnswersWithTheSharedAdaptationCacheAreTheAnswersWithout) {
+  ExampleCatalog catalog;
+  api::ArrayTextCache text(16 << 20);
+  primitives::AdaptationCache adaptations(64 << 20);
+  api::Context plain, cached;
+  plain.catalog = cached.catalog = &catalog;
+  cached.text_cache = &text;
+  cached.adaptations = &adaptations;
+  for (int round = 0; round < 2; ++round) {
+    const auto before = adaptations.stats();
+    for (const char* board : {"X........", "....X....", "X.O.X...."})
+      for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+        const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+        const auto without = move(body, plain);
+        const auto with = move(body, cached);
+        ASSERT_EQ(without.status, 200) << without.body;
+        EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
+      }
+    const auto after = adaptations.stats();
+    EXPECT_GT(after.hits, before.hits);
+    if (round == 1) {
+      EXPECT_EQ(after.misses, before.misses) << "a move played before computed an adaptation again";
+    }
+  }
 }
 
 // The example compiled in and the same example stored under its name give the same answer.
