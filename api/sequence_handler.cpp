@@ -22,7 +22,8 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
 SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
                                JsonWriter* into) {
   SequenceAnswer answer;
-  const evaluation::Control control{context.cancel, context.progress, context.adaptations};
+  const evaluation::Control control{context.cancel, context.progress,
+                                    job.library_recurs ? context.adaptations : nullptr};
   auto result = evaluation::evaluate(*job.grammar, *job.library, job.request, control);
   if (!result) {
     answer.problem = problem(result.error(), request_id);

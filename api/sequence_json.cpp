@@ -238,8 +238,10 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
     job.grammar = resolve_grammar(body["grammar"], context, reader);
   if (!body.contains("library"))
     reader.add("/library", "required: the library's id or name, or the library itself");
-  else
+  else {
     job.library = resolve_library(body["library"], context, reader);
+    job.library_recurs = job.library && body["library"].is_string();
+  }
 
   evaluation::Request& r = job.request;
   if (body.contains("mode")) {

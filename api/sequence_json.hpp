@@ -24,6 +24,9 @@ struct SequenceJob {
   std::shared_ptr<const primitives::Library> library;
   evaluation::Request request;
   bool report_elapsed = true;  // options.report_elapsed: false leaves elapsed_ms out (byte-identical output)
+  // The library outlives the request (stored, or compiled in), so its adaptations can recur and are
+  // worth keeping (Context::adaptations); an inline library's are not, and would only crowd the cache.
+  bool library_recurs = false;
 };
 
 // Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").

@@ -158,6 +158,7 @@ Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, c
   SequenceJob job;
   job.grammar = std::move(resources.grammar);
   job.library = std::move(resources.library);
+  job.library_recurs = true;  // stored, or the compiled-in example: both live as long as the server
   const auto& dims = job.library->dims;
   std::vector<Problem> problems;
   const auto point = [&](json p, const std::string& where, primitives::Point& out) {

@@ -9,6 +9,7 @@
 
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "support/pick_and_place.hpp"
 
 namespace mpseq::api {
@@ -110,6 +111,49 @@ TEST(SequenceApi, SameSeedGivesByteIdenticalJson) {
   body["mode"] = "top_k";
   body["k"] = 3;
   EXPECT_EQ(call(body).body, call(body).body);
+}
+
+// The pick-and-place grammar and library stored under the name "pp".
+class PickAndPlaceCatalog : public Catalog {
+ public:
+  std::shared_ptr<const grammar::Grammar> grammar(std::string_view name) const override {
+    return name == "pp" ? grammar_ : nullptr;
+  }
+  std::shared_ptr<const primitives::Library> library(std::string_view name) const override {
+    return name == "pp" ? library_ : nullptr;
+  }
+
+ private:
+  std::shared_ptr<const grammar::Grammar> grammar_ = testing::make_grammar(testing::kPickAndPlaceGrammar);
+  std::shared_ptr<const primitives::Library> library_ = testing::pick_and_place_library();
+};
+
+// A stored library's adaptations are kept between requests; an inline library's are not (its
+// primitives die with the request). Either way the answer is the one computed without the cache.
+TEST(SequenceApi, OnlyAStoredLibrarysAdaptationsAreKept) {
+  PickAndPlaceCatalog catalog;
+  primitives::AdaptationCache cache(64 << 20);
+  Context plain, cached;
+  plain.catalog = cached.catalog = &catalog;
+  cached.adaptations = &cache;
+  json inline_body = scene_request(0.70, 0.30, 0.50, -0.15);
+  inline_body["options"]["report_elapsed"] = false;
+  const auto inline_plain = handle_sequence(inline_body, plain, "r");
+  ASSERT_EQ(inline_plain.status, 200) << inline_plain.body;
+  EXPECT_EQ(handle_sequence(inline_body, cached, "r").body, inline_plain.body);
+  EXPECT_EQ(cache.stats().hits + cache.stats().misses, 0u) << "an inline library went through the cache";
+
+  json stored_body = inline_body;
+  stored_body["library"] = "pp";
+  const auto stored_plain = handle_sequence(stored_body, plain, "r");
+  ASSERT_EQ(stored_plain.status, 200) << stored_plain.body;
+  EXPECT_EQ(handle_sequence(stored_body, cached, "r").body, stored_plain.body);
+  const auto first = cache.stats();
+  EXPECT_GT(first.misses, 0u);
+  EXPECT_EQ(handle_sequence(stored_body, cached, "r").body, stored_plain.body);
+  const auto second = cache.stats();
+  EXPECT_EQ(second.misses, first.misses) << "the same stored request again adapted something anew";
+  EXPECT_GT(second.hits, first.hits);
 }
 
 TEST(SequenceApi, UnsolvableIsAResultWithItsReason) {
