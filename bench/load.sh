@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # HTTP load on the real server (issue 7): starts `mpseq serve --preload examples/tictactoe` on a free
 # loopback port, drives it with wrk at 1, 8, 32 and 64 connections on GET /healthz,
-# POST /v1/tictactoe/move and POST /v1/sequences (grammar and library inline), then holds 32
+# POST /v1/tictactoe/move and POST /v1/sequences (grammar and library inline), and on a move's answer
+# served as a static file (GET /move_answer.json: the move's ceiling, its bytes without any work), then holds 32
 # connections on the move endpoint for a soak while sampling the server's memory. Prints requests/s,
 # p50/p99 latency, errors and peak RSS per run, checks the issue's targets, and stops by itself.
 #
@@ -40,8 +41,10 @@ cleanup() { mpseq_stop_all; rm -rf "$WORK"; }
 trap cleanup EXIT
 
 # Request logs go to a file at warn level: one JSON line per request would otherwise measure the log.
+# The web UI from a copy, so that a move's answer can be served beside it as a static file (below).
+cp -r "$ROOT/server/web" "$WORK/web"
 mpseq_start SERVER "$BIN" "$WORK/data" "$WORK/server.log" --preload "$ROOT/examples/tictactoe" \
-  --log-level warn "${serve_args[@]}"
+  --log-level warn --web-dir "$WORK/web" "${serve_args[@]}"
 BASE="http://127.0.0.1:$SERVER_PORT"
 echo "load: $BIN serve on $BASE (pid $SERVER_PID) ${serve_args[*]}"
 echo "load: machine $(nproc) cores, $(uname -r); wrk $(wrk -v 2>&1 | head -1 | awk '{print $2}')"
@@ -61,6 +64,9 @@ if [ ${#boards[@]} -eq 0 ]; then
 fi
 export WRK_BOARDS
 WRK_BOARDS="$(IFS=,; echo "${boards[*]}")"
+# The ceiling: a move's answer as a static file (bench/wrk/static_answer.lua).
+curl -s -H 'Content-Type: application/json' -d "{\"board\": \"${boards[0]}\", \"seed\": 1}" \
+  -o "$WORK/web/move_answer.json" "$BASE/v1/tictactoe/move"
 
 # The inline sequence request: the preloaded grammar and library as JSON (their ids dropped), and a
 # scene from the layout — start at home, pick stone 0, place it on field 4.
@@ -106,6 +112,7 @@ run() {
 for conns in $connections; do
   run "GET /healthz" healthz.lua "$conns" "$duration"
   run "POST /v1/tictactoe/move" tictactoe_move.lua "$conns" "$duration"
+  run "GET /move_answer.json" static_answer.lua "$conns" "$duration"
   run "POST /v1/sequences" sequence_inline.lua "$conns" "$duration"
 done
 
@@ -143,14 +150,19 @@ fi
 
 # --- Targets (issue 7) ---------------------------------------------------------------------------
 verdict=0
-health32=$(awk '$1 == "GET" && $3 == 32 {print $4}' "$WORK/results")
+health32=$(awk '$2 == "/healthz" && $3 == 32 {print $4}' "$WORK/results")
 read -r move32 move_p99 move_err < <(awk '$2 == "/v1/tictactoe/move" && $3 == 32 {print $4, $6, $7}' "$WORK/results") || true
+static32=$(awk '$2 == "/move_answer.json" && $3 == 32 {print $4}' "$WORK/results")
 if [ -n "${health32:-}" ] && [ -n "${move32:-}" ]; then
   echo "load: targets at 32 connections"
   check() { if awk "BEGIN {exit !($2)}"; then echo "  PASS $1"; else echo "  MISS $1"; verdict=1; fi; }
   check "move throughput $move32 req/s >= half of /healthz $health32 req/s" "$move32 >= 0.5 * $health32"
   check "move p99 $move_p99 ms <= 10 ms" "$move_p99 <= 10"
   check "move errors $move_err == 0" "$move_err == 0"
+  # Not a target: what no implementation of the move can exceed here, since it must send these bytes.
+  [ -n "${static32:-}" ] && awk -v s="$static32" -v h="$health32" -v m="$move32" 'BEGIN {
+      printf "  ceiling: a move'"'"'s answer as a static file %.1f req/s = %.0f %% of /healthz; the move reaches %.0f %% of it\n",
+             s, 100 * s / h, 100 * m / s }'
   [ "$soak" -gt 0 ] && check "memory flat over ${soak}s soak (${soak_flat%% *})" "\"${soak_flat%% *}\" == \"flat\""
 fi
 echo "load: server peak RSS $(awk -v k="$(mpseq_peak_rss_kib "$SERVER_PID")" 'BEGIN {printf "%.1f", k / 1024}') MiB"
