@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "api/array_text_cache.hpp"
@@ -122,17 +123,33 @@ class ResultWriter {
     w_.end_object();
   }
 
+  // A tree has two summaries a node, and consecutive ones share their transition (one immutable
+  // point, held by the result for as long as this writer lives): its text is written once an answer.
+  void transition(const std::shared_ptr<const primitives::Point>& p) {
+    if (const auto it = transition_text_.find(p.get()); it != transition_text_.end()) {
+      w_.raw(it->second);
+      return;
+    }
+    const std::size_t start = w_.text().size();  // after a key: the object's '{' comes next
+    partial_point(*p);
+    transition_text_.emplace(p.get(), w_.text().substr(start));
+  }
+
   void doubles(const double* v, std::size_t n) { w_.numbers(v, n); }
 
   // Every step of a sequence samples its trajectory at the same phases: their text is written once
-  // and repeated, a tenth of a response's numbers.
+  // an answer (from the shared cache when there is one: every answer has the same phases) and
+  // repeated, a tenth of a response's numbers.
   void phases(const std::vector<double>& phase) {
     const bool same = phase.size() == last_phase_.size() &&
                       std::equal(phase.begin(), phase.end(), last_phase_.begin(),
                                  [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); });
     if (!same) {
       last_phase_text_.clear();
-      append_json_numbers(last_phase_text_, phase.data(), phase.size());
+      if (cache_)
+        cache_->append(last_phase_text_, phase.data(), phase.size());
+      else
+        append_json_numbers(last_phase_text_, phase.data(), phase.size());
       last_phase_ = phase;
     }
     w_.raw(last_phase_text_);
@@ -241,7 +258,7 @@ class ResultWriter {
     }
     w_.end_object();
     w_.key("transition");
-    partial_point(*s.transition);
+    transition(s.transition);
     w_.key("viapoints");
     w_.value(s.viapoints_left);
     w_.end_object();
@@ -466,6 +483,7 @@ class ResultWriter {
   ArrayTextCache* cache_;  // may be null
   std::vector<std::size_t> dim_order_, target_order_;
   std::vector<std::size_t> scratch_, given_;  // reused by the small objects (points, target counts)
+  std::unordered_map<const primitives::Point*, std::string> transition_text_;  // see transition()
   std::vector<double> last_phase_;             // the phases of the last trajectory written,
   std::string last_phase_text_;                // and their text
 };

@@ -614,9 +614,9 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
       EXPECT_EQ(misses, 0) << m->body;
       EXPECT_EQ(metric_value(m->body, adapt_hits) + metric_value(m->body, adapt_misses), 0) << m->body;
     } else {
-      EXPECT_GE(hits, 40) << m->body;  // the second move's 40 arrays at least
+      EXPECT_GE(hits, 41) << m->body;  // the second move's 41 arrays (40 and the phases) at least
       EXPECT_GT(misses, 0) << m->body;
-      EXPECT_EQ(hits + misses, 80) << m->body;
+      EXPECT_EQ(hits + misses, 82) << m->body;
       EXPECT_EQ(entries, misses) << m->body;
       EXPECT_GT(metric_value(m->body, "mpseq_text_cache_bytes"), 0) << m->body;
       // The second move adapted nothing anew: every reach, conditioning and trajectory was kept.

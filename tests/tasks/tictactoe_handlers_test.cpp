@@ -155,11 +155,12 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
         const auto with = move(body, cached);
         ASSERT_EQ(without.status, 200) << without.body;
         EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
-        // 5 steps of 4 dimensions, mean and std: 40 arrays a move, all there the second time.
+        // 5 steps of 4 dimensions, mean and std, and the phases once: 41 arrays a move, all there
+        // the second time.
         const auto stats = cache.stats();
-        EXPECT_EQ(stats.hits + stats.misses, lookups + 40) << board << " seed " << seed;
+        EXPECT_EQ(stats.hits + stats.misses, lookups + 41) << board << " seed " << seed;
         if (round == 1) {
-          EXPECT_EQ(stats.hits, hits + 40) << board << " seed " << seed;
+          EXPECT_EQ(stats.hits, hits + 41) << board << " seed " << seed;
         }
         hits = stats.hits;
         lookups = stats.hits + stats.misses;
