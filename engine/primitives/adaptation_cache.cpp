@@ -28,6 +28,13 @@ std::uint64_t bits(double v) {
   return std::bit_cast<std::uint64_t>(v);
 }
 
+// The keys below spell out every field of these; a new field must join its key, or two different
+// questions would share an answer.
+static_assert(sizeof(ReachOptions) == 16, "ReachOptions changed: update the reach key");
+static_assert(sizeof(Point) ==
+                  sizeof(std::vector<int>) + sizeof(Eigen::VectorXd) + sizeof(std::optional<double>),
+              "Point changed: update key_of");
+
 // [kind, primitive address, ...]: the point is its dimension count, dimensions, values' bits and
 // noise; a number's bits, not its value, so -0.0 and 0.0 are different keys (a miss, never wrong).
 std::vector<std::uint64_t> key_of(Kind kind, const PrimitivePtr& a, const Point* p, std::size_t extra) {
