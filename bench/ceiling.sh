@@ -28,15 +28,7 @@ done
 for tool in wrk curl; do
   command -v "$tool" >/dev/null || { echo "ceiling.sh needs $tool (apt-get install $tool)" >&2; exit 2; }
 done
-BIN="$(mpseq_binary "$ROOT")"
-WORK="$(mktemp -d /tmp/mpseq-ceiling.XXXXXX)"
-cleanup() { mpseq_stop_all; rm -rf "$WORK"; }
-trap cleanup EXIT
-
-cp -r "$ROOT/server/web" "$WORK/web"
-mpseq_start SERVER "$BIN" "$WORK/data" "$WORK/server.log" --preload "$ROOT/examples/tictactoe" \
-  --log-level warn --web-dir "$WORK/web" "${serve_args[@]}"
-BASE="http://127.0.0.1:$SERVER_PORT"
+mpseq_bench_server "$ROOT" ceiling "${serve_args[@]}"
 curl -sf -H 'Content-Type: application/json' -d '{"board": "X........", "seed": 1}' \
   -o "$WORK/web/move_answer.json" "$BASE/v1/tictactoe/move"
 echo "ceiling: $BIN serve ${serve_args[*]} on $BASE; answer $(wc -c <"$WORK/web/move_answer.json") bytes;" \

@@ -35,17 +35,7 @@ done
 for tool in wrk curl jq; do
   command -v "$tool" >/dev/null || { echo "load.sh needs $tool (apt-get install $tool)" >&2; exit 2; }
 done
-BIN="$(mpseq_binary "$ROOT")"
-WORK="$(mktemp -d /tmp/mpseq-load.XXXXXX)"
-cleanup() { mpseq_stop_all; rm -rf "$WORK"; }
-trap cleanup EXIT
-
-# Request logs go to a file at warn level: one JSON line per request would otherwise measure the log.
-# The web UI from a copy, so that a move's answer can be served beside it as a static file (below).
-cp -r "$ROOT/server/web" "$WORK/web"
-mpseq_start SERVER "$BIN" "$WORK/data" "$WORK/server.log" --preload "$ROOT/examples/tictactoe" \
-  --log-level warn --web-dir "$WORK/web" "${serve_args[@]}"
-BASE="http://127.0.0.1:$SERVER_PORT"
+mpseq_bench_server "$ROOT" load "${serve_args[@]}"
 echo "load: $BIN serve on $BASE (pid $SERVER_PID) ${serve_args[*]}"
 echo "load: machine $(nproc) cores, $(uname -r); wrk $(wrk -v 2>&1 | head -1 | awk '{print $2}')"
 

@@ -82,6 +82,24 @@ mpseq_binary() {
   printf '%s\n' "$bin"
 }
 
+# mpseq_bench_server ROOT NAME [serve args...]: the bench scripts' server. Makes $WORK (removed on
+# exit, after the servers are stopped), copies the web UI into $WORK/web so that a move's answer can
+# be served beside it as a static file, and starts `serve --preload examples/tictactoe` with request
+# logs at warn level (one line a request would measure the log): SERVER_PID, SERVER_PORT, BASE.
+mpseq_bench_server() {
+  local root="$1" name="$2"
+  shift 2
+  local bin
+  bin="$(mpseq_binary "$root")"
+  WORK="$(mktemp -d "/tmp/mpseq-$name.XXXXXX")"
+  trap 'mpseq_stop_all; rm -rf "$WORK"' EXIT
+  cp -r "$root/server/web" "$WORK/web"
+  mpseq_start SERVER "$bin" "$WORK/data" "$WORK/server.log" --preload "$root/examples/tictactoe" \
+    --log-level warn --web-dir "$WORK/web" "$@"
+  BASE="http://127.0.0.1:$SERVER_PORT"
+  BIN="$bin"
+}
+
 # mpseq_inline_sequence_body BASE_URL OUT_FILE [seed=1]
 # Writes a sequence request that carries the server's preloaded grammar and library inline (ids
 # dropped) with a scene from the tic-tac-toe layout: start at home, pick stone 0, place it on field 4.

@@ -2,7 +2,9 @@
 // fuzzed scene — transition, via-points, targets, mode, options, seed — over the small fixed library
 // of fuzz_support. Bounds stay small so that one input takes milliseconds. Properties: no crash or
 // sanitizer report, the evaluation ends within its deadline (plus slack), and every sequence is
-// well formed: one step per terminal, a tree rooted at a start symbol, a probability in [0, 1] (it may underflow to 0).
+// well formed: one step per terminal, a tree rooted at a start symbol, a probability in [0, 1] (it may
+// underflow to 0). Then the same evaluation through an adaptation cache shared by every input (small, so it
+// evicts), as a server runs it: the same result, bit for bit, unless the wall-clock deadline cut either.
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -15,6 +17,7 @@
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/grammar/notation.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "fuzz_support.hpp"
 
 using namespace mpseq;
@@ -105,5 +108,35 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     MPSEQ_FUZZ_CHECK(!result->sequences.empty(), "solved without a sequence");
   else
     MPSEQ_FUZZ_CHECK(!result->reason.empty(), "unsolvable or out of budget without a reason");
+
+  static primitives::AdaptationCache cache(1 << 20);
+  evaluation::Control control;
+  control.adaptations = &cache;
+  auto cached = evaluation::evaluate(*built, library, request, control);
+  MPSEQ_FUZZ_CHECK(cached.has_value(), "the cache turned an accepted request into a refused one");
+  if (result->bound == evaluation::Bound::deadline || cached->bound == evaluation::Bound::deadline) return 0;
+  MPSEQ_FUZZ_CHECK(cached->status == result->status && cached->reason == result->reason,
+                   "the cache changed the outcome");
+  MPSEQ_FUZZ_CHECK(cached->sequences.size() == result->sequences.size(), "the cache changed the sequences");
+  const auto same_bits = [](const auto& a, const auto& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           (a.size() == 0 ||
+            std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
+  };
+  for (std::size_t i = 0; i < result->sequences.size(); ++i) {
+    const auto& x = result->sequences[i];
+    const auto& y = cached->sequences[i];
+    MPSEQ_FUZZ_CHECK(x.terminals == y.terminals && x.steps.size() == y.steps.size() &&
+                         std::memcmp(&x.probability, &y.probability, sizeof(double)) == 0,
+                     "the cache changed a sequence");
+    for (std::size_t k = 0; k < x.steps.size(); ++k) {
+      MPSEQ_FUZZ_CHECK(
+          same_bits(x.steps[k].end, y.steps[k].end) && same_bits(x.steps[k].start, y.steps[k].start),
+          "the cache changed a step's ends");
+      MPSEQ_FUZZ_CHECK(same_bits(x.steps[k].trajectory.mean, y.steps[k].trajectory.mean) &&
+                           same_bits(x.steps[k].trajectory.std, y.steps[k].trajectory.std),
+                       "the cache changed a trajectory");
+    }
+  }
   return 0;
 }

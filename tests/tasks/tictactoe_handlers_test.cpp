@@ -1,10 +1,12 @@
 // GET /v1/tictactoe/layout and POST /v1/tictactoe/move, in-process: the answers of API.md, the
 // sequence for the chosen stone and field, the fallback to the compiled-in example, and the 4xx
 // problems with their reasons.
+#include <functional>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "api/array_text_cache.hpp"
@@ -138,6 +140,21 @@ TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
   }
 }
 
+// The moves of a few boards and seeds answered in `cached` are byte for byte those answered in
+// `plain`; after_move runs after each one.
+void expect_same_moves(const api::Context& plain, const api::Context& cached,
+                       const std::function<void(const char* board, std::uint64_t seed)>& after_move) {
+  for (const char* board : {"X........", "....X....", "X.O.X...."})
+    for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+      const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+      const auto without = move(body, plain);
+      const auto with = move(body, cached);
+      ASSERT_EQ(without.status, 200) << without.body;
+      EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
+      after_move(board, seed);
+    }
+}
+
 // A server shares a text cache between its answers: the trajectories of a move played before come
 // from it, and every answer is byte for byte the one written without it.
 TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
@@ -148,23 +165,17 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedTextCacheAreTheAnswersWithout) {
   cached.text_cache = &cache;
   std::uint64_t hits = 0, lookups = 0;
   for (int round = 0; round < 2; ++round)
-    for (const char* board : {"X........", "....X....", "X.O.X...."})
-      for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
-        const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
-        const auto without = move(body, plain);
-        const auto with = move(body, cached);
-        ASSERT_EQ(without.status, 200) << without.body;
-        EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
-        // 5 steps of 4 dimensions, mean and std, and the phases once: 41 arrays a move, all there
-        // the second time.
-        const auto stats = cache.stats();
-        EXPECT_EQ(stats.hits + stats.misses, lookups + 41) << board << " seed " << seed;
-        if (round == 1) {
-          EXPECT_EQ(stats.hits, hits + 41) << board << " seed " << seed;
-        }
-        hits = stats.hits;
-        lookups = stats.hits + stats.misses;
+    expect_same_moves(plain, cached, [&](const char* board, std::uint64_t seed) {
+      // 5 steps of 4 dimensions, mean and std, and the phases once: 41 arrays a move, all there
+      // the second time.
+      const auto stats = cache.stats();
+      EXPECT_EQ(stats.hits + stats.misses, lookups + 41) << board << " seed " << seed;
+      if (round == 1) {
+        EXPECT_EQ(stats.hits, hits + 41) << board << " seed " << seed;
       }
+      hits = stats.hits;
+      lookups = stats.hits + stats.misses;
+    });
   EXPECT_GT(cache.stats().entries, 0u);
 }
 
@@ -180,14 +191,7 @@ TEST(TicTacToeHandlers, AnswersWithTheSharedAdaptationCacheAreTheAnswersWithout)
   cached.adaptations = &adaptations;
   for (int round = 0; round < 2; ++round) {
     const auto before = adaptations.stats();
-    for (const char* board : {"X........", "....X....", "X.O.X...."})
-      for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
-        const json body = {{"board", board}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
-        const auto without = move(body, plain);
-        const auto with = move(body, cached);
-        ASSERT_EQ(without.status, 200) << without.body;
-        EXPECT_EQ(with.body, without.body) << board << " seed " << seed;
-      }
+    expect_same_moves(plain, cached, [](const char*, std::uint64_t) {});
     const auto after = adaptations.stats();
     EXPECT_GT(after.hits, before.hits);
     if (round == 1) {
