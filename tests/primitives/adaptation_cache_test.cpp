@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <new>
 #include <thread>
 #include <vector>
 
@@ -156,27 +157,25 @@ class FixedReach final : public Primitive {
 };
 
 // An entry watches its primitive: once that dies, a primitive made at its address must get its own
-// answer, and the dead one is not kept alive by the cache. Made with `new`, so the object's block is
-// freed at once (make_shared's would stay until the watching entry goes) and glibc hands it straight
-// back to the next `new` of that size.
+// answer, and the dead one is not kept alive by the cache. Both are built in the same storage (with
+// a deleter that only destroys), so the address is reused whatever the allocator does: glibc would
+// hand a freed block straight back, but ASan quarantines it.
 TEST_F(AdaptationCacheTest, AnEntryNeverAnswersForANewPrimitiveAtTheSameAddress) {
   AdaptationCache cache(64 << 20);
   const Point p = make_point({0}, {0.0});
-  int reused = 0;
+  alignas(FixedReach) unsigned char storage[sizeof(FixedReach)];
+  const auto destroy = [](const Primitive* q) { q->~Primitive(); };
   for (int i = 0; i < 20; ++i) {
-    PrimitivePtr first(new FixedReach(1.0));
-    const void* address = first.get();
+    PrimitivePtr first(new (storage) FixedReach(1.0 + i), destroy);
     const std::weak_ptr<const Primitive> watch = first;
-    EXPECT_EQ(cache.reach(first, p, 0.5, options).distance, 1.0);
+    EXPECT_EQ(cache.reach(first, p, 0.5, options).distance, 1.0 + i);
     first.reset();
     EXPECT_TRUE(watch.expired()) << "the cache kept a primitive alive";
-    const PrimitivePtr second(new FixedReach(3.0));
-    if (second.get() == address) ++reused;
-    EXPECT_EQ(cache.reach(second, p, 0.5, options).distance, 3.0) << "answered for the dead primitive";
+    const PrimitivePtr second(new (storage) FixedReach(100.0 + i), destroy);
+    ASSERT_EQ(static_cast<const void*>(second.get()), static_cast<const void*>(storage));
+    EXPECT_EQ(cache.reach(second, p, 0.5, options).distance, 100.0 + i) << "answered for the dead primitive";
   }
   EXPECT_EQ(cache.stats().hits, 0u);
-  // Not a check of the cache but of the test: without reused addresses it proves nothing.
-  EXPECT_GT(reused, 0) << "no address was reused; the test did not exercise the case";
 }
 
 TEST_F(AdaptationCacheTest, StaysWithinItsCapacity) {
