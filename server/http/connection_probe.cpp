@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <cstdlib>
 
 namespace mpseq::server {
@@ -55,6 +56,26 @@ int ConnectionProbe::find_socket() const {
   }
   closedir(dir);
   return found;
+}
+
+void ConnectionProbe::drain_before_close(int max_ms, std::size_t max_bytes) {
+  if (fd_ == -2) fd_ = find_socket();
+  if (fd_ < 0) return;
+  ::shutdown(fd_, SHUT_WR);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(max_ms);
+  char buffer[16384];
+  std::size_t total = 0;
+  while (total < max_bytes) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now())
+            .count();
+    if (left <= 0) break;
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, static_cast<int>(left)) <= 0) break;
+    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+    if (n <= 0) break;  // the client closed (0) or reset
+    total += static_cast<std::size_t>(n);
+  }
 }
 
 bool ConnectionProbe::gone() {

@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "api/problem.hpp"
@@ -71,16 +72,23 @@ void apply(HttpResponse&& from, httplib::Response& to) {
 // A refused request whose body was not read: the bytes left on the connection must never be read
 // as the next request (smuggling). 0.11.4 closes a connection only when writing fails, so the
 // response is written by a content provider that then reports failure: the client gets the whole
-// response, and the server closes the socket instead of reading on.
-void apply_and_close(const HttpResponse& from, httplib::Response& to) {
+// response, and the server closes the socket instead of reading on. Before it closes, the body the
+// client is still sending is read and dropped (a lingering close, bounded): closing on unread bytes
+// resets the connection, and a client uploading a large body lost the 411 or 413 about 3 times in 10.
+constexpr int kLingerMs = 2000;
+constexpr std::size_t kLingerBytes = 16u << 20;
+
+void apply_and_close(const HttpResponse& from, httplib::Response& to,
+                     std::shared_ptr<ConnectionProbe> probe) {
   to.status = from.status;
   for (const auto& [name, value] : from.headers)
     if (name != "Connection") to.set_header(name, value);
   to.set_header("Connection", "close");
   auto body = std::make_shared<std::string>(from.body);
   to.set_content_provider(body->size(), from.content_type,
-                          [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                          [body, probe](size_t offset, size_t length, httplib::DataSink& sink) {
                             sink.write(body->data() + offset, length);
+                            probe->drain_before_close(kLingerMs, kLingerBytes);
                             return false;  // done: fail the write so the connection closes
                           });
 }
@@ -136,7 +144,8 @@ HttpServer::HttpServer(Service& service, const ServerConfig& config)
     const_cast<httplib::Request&>(req).ranges.clear();
     auto refused = service_.screen(convert(req, false));
     if (!refused) return httplib::Server::HandlerResponse::Unhandled;
-    apply_and_close(*refused, res);
+    apply_and_close(*refused, res,
+                    std::make_shared<ConnectionProbe>(req.remote_addr, req.remote_port, req.local_port));
     return httplib::Server::HandlerResponse::Handled;
   });
 

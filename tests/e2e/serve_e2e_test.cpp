@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -441,6 +442,50 @@ TEST_F(ServeTest, HardeningRulesStopTheirAttacks) {
     EXPECT_EQ(response.find("Set-Cookie"), std::string::npos) << a.name;
     // One response only: nothing smuggled behind the refused request is answered.
     EXPECT_EQ(response.find("HTTP/1.1", 1), std::string::npos) << a.name << ":\n" << response;
+  }
+}
+
+// A request refused before its body is read is still answered while the client goes on sending a
+// large body: the server reads and drops the rest before it closes. Closing on unread bytes reset
+// the connection under the client's upload, and a client that stops at a failed send (curl does)
+// lost the 411 about 3 times in 10.
+TEST_F(ServeTest, ARefusedLargeUploadIsAnsweredNotReset) {
+  std::string upload =
+      "POST /v1/sequences HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: "
+      "chunked\r\n\r\n";
+  const std::string chunk = "4000\r\n" + std::string(0x4000, ' ') + "\r\n";
+  while (upload.size() < (6u << 20)) upload += chunk;
+  upload += "0\r\n\r\n";
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(server_->port()));
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    std::size_t sent = 0;
+    int send_error = 0;
+    while (sent < upload.size()) {
+      const auto n = send(fd, upload.data() + sent, upload.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) {
+        send_error = errno;
+        break;
+      }
+      sent += static_cast<std::size_t>(n);
+    }
+    std::string response;
+    char buffer[65536];
+    pollfd p{fd, POLLIN, 0};
+    while (poll(&p, 1, 5000) > 0) {
+      const auto n = recv(fd, buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      response.append(buffer, static_cast<std::size_t>(n));
+    }
+    close(fd);
+    EXPECT_EQ(send_error, 0) << "attempt " << attempt << ": the upload was reset after " << sent << " bytes ("
+                             << std::strerror(send_error) << ")";
+    EXPECT_EQ(status_line(response).substr(0, 12), "HTTP/1.1 411") << "attempt " << attempt;
+    EXPECT_EQ(response.find("HTTP/1.1", 1), std::string::npos) << "the dropped body was read as a request";
   }
 }
 
