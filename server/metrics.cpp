@@ -1,5 +1,7 @@
 #include "server/metrics.hpp"
 
+#include <algorithm>
+
 #include <prometheus/text_serializer.h>
 
 namespace mpseq::server {
@@ -64,6 +66,8 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
 
 Metrics::MemoMetrics Metrics::memo_metrics(const std::string& name, const std::string& what,
                                            const std::string& entries) {
+  std::string title = name;  // "text cache" in the help texts
+  std::replace(title.begin(), title.end(), '_', ' ');
   auto& lookups = prometheus::BuildCounter()
                       .Name("mpseq_" + name + "_lookups_total")
                       .Help(what + ", by result")
@@ -73,17 +77,17 @@ Metrics::MemoMetrics Metrics::memo_metrics(const std::string& name, const std::s
   m.misses = &lookups.Add({{"result", "miss"}});
   m.evictions = &prometheus::BuildCounter()
                      .Name("mpseq_" + name + "_evictions_total")
-                     .Help(entries + " dropped from the full " + name)
+                     .Help(entries + " dropped from the full " + title)
                      .Register(*registry_)
                      .Add({});
   m.bytes = &prometheus::BuildGauge()
                  .Name("mpseq_" + name + "_bytes")
-                 .Help("Bytes the " + name + " holds (inputs, answers and overhead)")
+                 .Help("Bytes the " + title + " holds (inputs, answers and overhead)")
                  .Register(*registry_)
                  .Add({});
   m.entries = &prometheus::BuildGauge()
                    .Name("mpseq_" + name + "_entries")
-                   .Help(entries + " the " + name + " holds")
+                   .Help(entries + " the " + title + " holds")
                    .Register(*registry_)
                    .Add({});
   return m;

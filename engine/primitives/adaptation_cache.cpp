@@ -90,6 +90,28 @@ AdaptationCache::AdaptationCache(std::size_t capacity_bytes)
 
 AdaptationCache::~AdaptationCache() = default;
 
+namespace {
+
+// The memo's side of every question: `read` takes the answer from a kept entry (a hit); on a miss
+// `compute` fills a fresh entry with it and says what the answer costs beyond the key (nothing is
+// kept for an empty optional). Entry is AdaptationCache's private type, deduced here.
+template <class Entry, class Read, class Compute>
+void ask(BoundedMemo<Entry>& memo, std::vector<std::uint64_t> key, const PrimitivePtr& a, Read&& read,
+         Compute&& compute) {
+  const std::uint64_t h = hash_of(key);
+  const auto same = [&key, &a](const Entry& e) { return e.key == key && same_owner(e.primitive, a); };
+  if (memo.find(h, same, read)) return;
+  Entry entry;
+  const std::optional<std::size_t> answer_bytes = compute(entry);
+  if (!answer_bytes) return;
+  const std::size_t bytes = key.size() * sizeof(std::uint64_t) + kEntryOverhead + *answer_bytes;
+  entry.key = std::move(key);
+  entry.primitive = a;
+  memo.insert(h, std::move(entry), bytes, same_key);
+}
+
+}  // namespace
+
 Reach AdaptationCache::reach(const PrimitivePtr& a, const Point& p, std::optional<double> phase,
                              const ReachOptions& options) {
   auto key = key_of(Kind::reach, a, &p, 4);
@@ -97,43 +119,42 @@ Reach AdaptationCache::reach(const PrimitivePtr& a, const Point& p, std::optiona
   key.push_back(phase ? bits(*phase) : 0);
   key.push_back(bits(options.k_sigma));
   key.push_back(static_cast<std::uint64_t>(options.metric));
-  const std::uint64_t h = hash_of(key);
-  const auto same = [&key, &a](const Entry& e) { return e.key == key && same_owner(e.primitive, a); };
   Reach r;
-  if (memo_->find(h, same, [&r](const Entry& e) { r = e.reach; })) return r;
-  r = a->reach(p, phase, options);
-  const std::size_t bytes = key.size() * sizeof(std::uint64_t) + kEntryOverhead;
-  memo_->insert(h, Entry{std::move(key), a, r, nullptr, nullptr}, bytes, same_key);
+  ask(
+      *memo_, std::move(key), a, [&r](const Entry& e) { r = e.reach; },
+      [&](Entry& e) -> std::optional<std::size_t> {
+        r = e.reach = a->reach(p, phase, options);
+        return 0;
+      });
   return r;
 }
 
 Expected<PrimitivePtr> AdaptationCache::condition(const PrimitivePtr& a, const Point& p, double phase) {
   auto key = key_of(Kind::condition, a, &p, 1);
   key.push_back(bits(phase));
-  const std::uint64_t h = hash_of(key);
-  const auto same = [&key, &a](const Entry& e) { return e.key == key && same_owner(e.primitive, a); };
-  PrimitivePtr kept;
-  if (memo_->find(h, same, [&kept](const Entry& e) { kept = e.conditioned; })) return kept;
-  auto made = a->condition(p, phase);
-  if (!made) return made;
-  PrimitivePtr conditioned = std::move(made).value();
-  const std::size_t bytes =
-      key.size() * sizeof(std::uint64_t) + kEntryOverhead + primitive_bytes(*conditioned);
-  memo_->insert(h, Entry{std::move(key), a, {}, conditioned, nullptr}, bytes, same_key);
-  return conditioned;
+  Expected<PrimitivePtr> out = PrimitivePtr{};
+  ask(
+      *memo_, std::move(key), a, [&out](const Entry& e) { out = e.conditioned; },
+      [&](Entry& e) -> std::optional<std::size_t> {
+        out = a->condition(p, phase);
+        if (!out) return std::nullopt;  // a failed conditioning is reported, not kept
+        e.conditioned = *out;
+        return primitive_bytes(*e.conditioned);
+      });
+  return out;
 }
 
 Trajectory AdaptationCache::trajectory(const PrimitivePtr& a, int samples) {
   auto key = key_of(Kind::trajectory, a, nullptr, 1);
   key.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(samples)));
-  const std::uint64_t h = hash_of(key);
-  const auto same = [&key, &a](const Entry& e) { return e.key == key && same_owner(e.primitive, a); };
-  std::shared_ptr<const Trajectory> kept;
-  if (memo_->find(h, same, [&kept](const Entry& e) { kept = e.trajectory; })) return *kept;
-  auto made = std::make_shared<const Trajectory>(a->trajectory(samples));
-  const std::size_t bytes = key.size() * sizeof(std::uint64_t) + kEntryOverhead + trajectory_bytes(*made);
-  memo_->insert(h, Entry{std::move(key), a, {}, nullptr, made}, bytes, same_key);
-  return *made;
+  std::shared_ptr<const Trajectory> t;
+  ask(
+      *memo_, std::move(key), a, [&t](const Entry& e) { t = e.trajectory; },
+      [&](Entry& e) -> std::optional<std::size_t> {
+        t = e.trajectory = std::make_shared<const Trajectory>(a->trajectory(samples));
+        return trajectory_bytes(*t);
+      });
+  return *t;
 }
 
 MemoStats AdaptationCache::stats() const {

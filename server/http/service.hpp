@@ -44,10 +44,6 @@ class Service {
   // Requests being handled plus unfinished jobs: what a drain waits for.
   std::size_t in_flight() const { return in_flight_.load() + jobs_.active(); }
   const Router& router() const { return router_; }
-  // The answers' shared trajectory text; null when --text-cache-mb is 0.
-  const api::ArrayTextCache* text_cache() const { return text_cache_.get(); }
-  // Adapted primitives shared between evaluations; null when --adaptation-cache-mb is 0.
-  const primitives::AdaptationCache* adaptations() const { return adaptations_.get(); }
   // Stop every running evaluation (the drain deadline passed).
   void cancel_all() { cancel_all_ = true; jobs_.cancel_all(); }
 

@@ -169,7 +169,9 @@ TEST(Determinism, AnAdaptationCacheChangesNoResult) {
       EXPECT_GT(after.hits, before.hits);
     }
   }
-  EXPECT_GE(solved, 2 * 9) << solved;  // all but the unsolvable most-probable pick-and-place ones
+  // 9 of the 11 cases a pass: two most-probable pick-and-place scenes have no solution (their
+  // reasons are compared like everything else).
+  EXPECT_EQ(solved, 2 * 9);
 }
 
 TEST(Determinism, EightThreadsSharingAnAdaptationCacheAgreeWithSerial) {
