@@ -12,8 +12,11 @@ mpseq_link(mpseq_primitives mpseq_core)
 mpseq_module(mpseq_evaluation evaluation)
 mpseq_link(mpseq_evaluation mpseq_grammar mpseq_primitives)
 
+mpseq_module(mpseq_induction induction)
+mpseq_link(mpseq_induction mpseq_evaluation)
+
 mpseq_module(mpseq_tasks tasks)
 mpseq_link(mpseq_tasks mpseq_evaluation)
 
 add_library(mpseq_engine INTERFACE)
-target_link_libraries(mpseq_engine INTERFACE mpseq_core mpseq_grammar mpseq_primitives mpseq_evaluation mpseq_tasks)
+target_link_libraries(mpseq_engine INTERFACE mpseq_core mpseq_grammar mpseq_primitives mpseq_evaluation mpseq_induction mpseq_tasks)

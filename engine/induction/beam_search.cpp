@@ -1,0 +1,67 @@
+#include <algorithm>
+
+#include "engine/induction/operators.hpp"
+#include "engine/induction/search_context.hpp"
+
+namespace mpseq::induction {
+
+namespace {
+
+struct Ranked {
+  double cheap;
+  std::size_t order;  // generation order: ties keep it, so the search is the same everywhere
+  CandidateGrammar grammar;
+};
+
+// Every chunk and merge of `grammar` that is new and admissible, best cheap score first.
+std::vector<Ranked> neighbours(SearchContext& context, const CandidateGrammar& grammar) {
+  std::vector<Ranked> out;
+  const auto consider = [&](CandidateGrammar candidate) {
+    if (!context.seen().insert(fingerprint(candidate)).second) return;
+    if (!context.admissible(candidate)) return;
+    const double cheap = count_score(candidate, context.options().score);
+    out.push_back(Ranked{cheap, out.size(), std::move(candidate)});
+  };
+  for (const auto& c : chunk_candidates(grammar, context.options().max_chunk_length)) consider(chunk(grammar, c.symbols));
+  for (std::size_t a = 0; a < grammar.nonterminal_count(); ++a)
+    for (std::size_t b = a + 1; b < grammar.nonterminal_count(); ++b) consider(merge(grammar, a, b));
+  std::sort(out.begin(), out.end(), [](const Ranked& x, const Ranked& y) {
+    return x.cheap != y.cheap ? x.cheap > y.cheap : x.order < y.order;
+  });
+  return out;
+}
+
+bool better(const ScoredGrammar& x, const ScoredGrammar& y) { return x.score.total > y.score.total; }
+
+}  // namespace
+
+ScoredGrammar beam_search(SearchContext& context, const ScoredGrammar& start) {
+  const auto& options = context.options();
+  ScoredGrammar best = start;
+  std::vector<ScoredGrammar> beam{start};
+  context.seen().insert(fingerprint(start.grammar));
+  std::size_t stale = 0;
+  while (stale < options.patience && !context.exhausted()) {
+    std::vector<ScoredGrammar> level;
+    for (const auto& kept : beam) {
+      auto ranked = neighbours(context, kept.grammar);
+      const auto take = std::min(ranked.size(), options.expansions);
+      for (std::size_t k = 0; k < take && !context.exhausted(); ++k) level.push_back(context.score(std::move(ranked[k].grammar)));
+    }
+    if (level.empty()) break;
+    ++context.report().beam_levels;
+    std::stable_sort(level.begin(), level.end(), better);
+    if (level.size() > options.beam_width) level.resize(options.beam_width);
+    beam = std::move(level);
+    if (beam.front().score.total > best.score.total + 1e-9) {
+      best = beam.front();
+      ++context.report().accepted;
+      stale = 0;
+    } else {
+      ++stale;
+    }
+  }
+  return best;
+}
+
+}  // namespace mpseq::induction

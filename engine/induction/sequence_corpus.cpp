@@ -1,0 +1,132 @@
+#include "engine/induction/sequence_corpus.hpp"
+
+#include <set>
+
+#include "engine/grammar/limits.hpp"
+#include "engine/grammar/names.hpp"
+#include "engine/grammar/notation.hpp"
+#include "engine/grammar/text_source.hpp"
+#include "engine/induction/limits.hpp"
+
+namespace mpseq::induction {
+
+namespace {
+
+void add(std::vector<Problem>& problems, std::string where, std::string message) {
+  if (problems.size() < grammar::limits::kMaxProblems) problems.push_back({std::move(where), std::move(message)});
+}
+
+Error problems_error(std::vector<Problem> problems) {
+  const auto& first = problems.front();
+  std::string message = (first.where.empty() ? "" : first.where + ": ") + first.message;
+  if (problems.size() > 1) message += " (and " + std::to_string(problems.size() - 1) + " more problems)";
+  return Error::invalid(std::move(message), std::move(problems));
+}
+
+}  // namespace
+
+Expected<void> check_corpus(const SequenceCorpus& corpus) {
+  std::vector<Problem> problems;
+  if (corpus.sequences.empty()) {
+    add(problems, "", "no demonstrations: give at least one sequence of terminals");
+    return problems_error(std::move(problems));
+  }
+  if (corpus.sequences.size() > limits::kMaxSequences)
+    return Error{ErrorCode::limit_exceeded,
+                 "more than " + std::to_string(limits::kMaxSequences) + " demonstrations",
+                 {Problem{"", "at most " + std::to_string(limits::kMaxSequences) + " demonstrations"}}};
+  std::size_t total = 0;
+  std::set<std::string_view> terminals;
+  std::set<std::vector<std::string>> distinct;
+  for (const auto& s : corpus.sequences) {
+    if (s.terminals.empty()) add(problems, s.where, "an empty demonstration: give at least one terminal");
+    if (s.terminals.size() > limits::kMaxSequenceSymbols)
+      return Error{ErrorCode::limit_exceeded,
+                   (s.where.empty() ? "" : s.where + ": ") + std::string("a demonstration of ") +
+                       std::to_string(s.terminals.size()) + " terminals; at most " +
+                       std::to_string(limits::kMaxSequenceSymbols) + " are learned from",
+                   {Problem{s.where, "at most " + std::to_string(limits::kMaxSequenceSymbols) + " terminals"}}};
+    if (s.count < 1 || s.count > limits::kMaxCount)
+      add(problems, s.where, "count must be between 1 and " + std::to_string(limits::kMaxCount));
+    total += s.terminals.size();
+    for (const auto& t : s.terminals) {
+      if (auto defect = grammar::name_defect(t); !defect.empty())
+        add(problems, s.where, "terminal '" + t.substr(0, 64) + "' " + std::string(defect));
+      else
+        terminals.insert(t);
+    }
+    distinct.insert(s.terminals);
+  }
+  if (total > limits::kMaxTotalSymbols)
+    return Error{ErrorCode::limit_exceeded, "more than " + std::to_string(limits::kMaxTotalSymbols) + " terminals in all",
+                 {Problem{"", "at most " + std::to_string(limits::kMaxTotalSymbols) + " terminals in all"}}};
+  if (distinct.size() > limits::kMaxDistinctSequences)
+    return Error{ErrorCode::limit_exceeded,
+                 std::to_string(distinct.size()) + " distinct demonstrations; at most " +
+                     std::to_string(limits::kMaxDistinctSequences),
+                 {Problem{"", "at most " + std::to_string(limits::kMaxDistinctSequences) + " distinct demonstrations"}}};
+  if (terminals.size() > limits::kMaxTerminals)
+    return Error{ErrorCode::limit_exceeded,
+                 std::to_string(terminals.size()) + " distinct terminals; at most " + std::to_string(limits::kMaxTerminals),
+                 {Problem{"", "at most " + std::to_string(limits::kMaxTerminals) + " distinct terminals"}}};
+  if (!problems.empty()) return problems_error(std::move(problems));
+  return {};
+}
+
+Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
+  auto lines = grammar::split_source(text);
+  if (!lines) return lines.take_error();
+  SequenceCorpus corpus;
+  std::vector<Problem> problems;
+  // The @terminal lines go to the notation's own reader at their own line numbers, so its problems
+  // point at the right place; every other line is blank to it.
+  std::string directives;
+  bool any_directive = false;
+  for (const auto& line : *lines) {
+    std::string_view content = line.text;
+    if (auto hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
+    const auto first = content.find_first_not_of(" \t");
+    if (first != std::string_view::npos && content[first] == '@') {
+      any_directive = true;
+      directives.append(content);
+      directives += '\n';
+      if (!content.substr(first).starts_with("@terminal"))
+        add(problems, grammar::location(line, first),
+            "only '@terminal' directives belong in a demonstrations file");
+      continue;
+    }
+    directives += '\n';
+    if (first == std::string_view::npos) continue;
+    if (corpus.sequences.size() >= limits::kMaxSequences)
+      return Error{ErrorCode::limit_exceeded,
+                   std::to_string(line.number) + ": more than " + std::to_string(limits::kMaxSequences) +
+                       " demonstrations",
+                   {Problem{std::to_string(line.number), "at most " + std::to_string(limits::kMaxSequences) +
+                                                             " demonstrations"}}};
+    DemonstratedSequence sequence;
+    sequence.where = std::to_string(line.number);
+    std::size_t at = first;
+    while (at < content.size()) {
+      const auto end = std::min(content.find_first_of(" \t", at), content.size());
+      std::string_view word = content.substr(at, end - at);
+      if (auto defect = grammar::name_defect(word); !defect.empty())
+        add(problems, grammar::location(line, at), "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
+      else if (sequence.terminals.size() < limits::kMaxSequenceSymbols + 1)
+        sequence.terminals.emplace_back(word);
+      at = content.find_first_not_of(" \t", end);
+      if (at == std::string_view::npos) break;
+    }
+    corpus.sequences.push_back(std::move(sequence));
+  }
+  if (any_directive && problems.empty()) {
+    auto spec = grammar::parse_notation(directives);
+    if (!spec) return spec.take_error();
+    corpus.terminals = spec->terminals;
+    corpus.terminal_where = spec->terminal_where;
+  }
+  if (!problems.empty()) return problems_error(std::move(problems));
+  if (auto checked = check_corpus(corpus); !checked) return checked.error();
+  return corpus;
+}
+
+}  // namespace mpseq::induction
