@@ -57,6 +57,7 @@ struct Context {
   std::atomic<std::uint64_t>* progress = nullptr;  // evaluations so far, for job status; may be null
   ArrayTextCache* text_cache = nullptr;  // a server's shared text of recurring arrays; may be null
   primitives::AdaptationCache* adaptations = nullptr;  // a server's shared adaptations; may be null
+  std::atomic<double>* best_score = nullptr;  // an induction's best score so far, for job status; may be null
 };
 
 }  // namespace mpseq::api

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   mpseq::cli::add_sample(app, status);
   mpseq::cli::add_condition(app, status);
   mpseq::cli::add_learn(app, status);
+  mpseq::cli::add_induce(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@ void add_sample(CLI::App& app, int& status);
 void add_parse(CLI::App& app, int& status);
 void add_condition(CLI::App& app, int& status);
 void add_learn(CLI::App& app, int& status);
+void add_induce(CLI::App& app, int& status);
 void add_sequence(CLI::App& app, int& status);
 void add_serve(CLI::App& app, int& status);
 

@@ -1,5 +1,6 @@
 #include "server/http/service.hpp"
 
+#include <cmath>
 #include <future>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "server/logging.hpp"
 
 #include "api/grammar_handlers.hpp"
+#include "api/induction_handler.hpp"
 #include "api/primitive_handlers.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
@@ -64,6 +66,19 @@ void prepare_sequence_body(json& body, int deadline_ms) {
       options["deadline_ms"].get<double>() > deadline_ms)
     options["deadline_ms"] = deadline_ms;
 }
+
+std::string job_noun(const Job& job) { return job.kind == Job::Kind::induction ? "induction" : "sequence"; }
+
+// What a running job has done so far.
+json progress_json(const Job& job) {
+  if (job.kind == Job::Kind::sequence) return {{"evaluations", job.progress.load()}};
+  const double best = job.best_score.load();
+  return {{"proposals", job.progress.load()}, {"best_score", std::isfinite(best) ? json(best) : json(nullptr)}};
+}
+
+// Finished results share the store's result table; an induction's key is prefixed so that an
+// induction id never answers as a sequence, nor the other way round.
+std::string result_key(const std::string& noun, const std::string& id) { return noun == "induction" ? "induce-" + id : id; }
 
 }  // namespace
 
@@ -220,10 +235,20 @@ void Service::add_routes() {
               },
               kJson, "sequence_request.json"});
   r.add(get("/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-    return get_sequence(m, m.request_id);
+    return get_result(m, m.request_id, "sequence");
   }));
   r.add(Route{"DELETE", "/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-                return delete_sequence(m, m.request_id);
+                return delete_result(m, m.request_id, "sequence");
+              }});
+
+  r.add(Route{"POST", "/v1/grammars/induce",
+              [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); },
+              kJson, "induction_request.json"});
+  r.add(get("/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
+    return get_result(m, m.request_id, "induction");
+  }));
+  r.add(Route{"DELETE", "/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
+                return delete_result(m, m.request_id, "induction");
               }});
 
   r.add(get("/v1/tictactoe/layout", [](const HttpRequest&, const RouteMatch& m) -> HttpResponse {
@@ -368,30 +393,88 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   return response;
 }
 
-HttpResponse Service::get_sequence(const RouteMatch& m, const std::string& rid) {
+HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
+  auto body = m.body;
+  if (!body) {
+    auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+    if (!parsed) return api::problem(parsed.error(), rid);
+    body = std::make_shared<json>(std::move(*parsed));
+  }
+  // Read at once, so that a bad request is a 4xx now rather than a failed job later.
+  api::Context resolving{store_};
+  auto read = api::induction_request_from_json(*body, resolving);
+  if (!read) return api::problem(read.error(), rid);
+  auto request = std::make_shared<const api::InductionRequest>(std::move(*read));
+  api::ResourceStore* store = store_;
+  const auto budget = std::chrono::milliseconds(config_.deadline_ms);
+
+  if (request->wait) {
+    // The handler stops itself before the server's deadline and answers its best grammar so far.
+    const auto deadline = Clock::now() + budget - std::min(budget / 10, std::chrono::milliseconds(500));
+    return evaluate(req, "induction", rid, [request, store, deadline, rid](const api::Context& context) {
+      return api::handle_induce(*request, context, store, deadline, rid);
+    });
+  }
+
+  const auto id = random_hex(16);
+  const std::string location = "/v1/grammars/induce/" + id;
+  auto job = jobs_.create(id, Job::Kind::induction);
+  const auto submitted = pool_.try_submit([this, job, request, store, budget, rid] {
+    job->state = Job::State::running;
+    const auto start = Clock::now();
+    api::Context context{store, &job->cancel, &job->progress, nullptr, nullptr, &job->best_score};
+    api::Response r;
+    try {
+      r = api::handle_induce(*request, context, store, start + budget, rid);
+    } catch (...) {
+      r = api::problem(500, "Internal Server Error", "the induction failed unexpectedly", {}, rid);
+    }
+    const bool ok = r.status >= 200 && r.status < 300;
+    const bool cancelled = job->cancel && !ok;
+    std::string result;
+    if (ok) result = with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
+    else if (cancelled) result = json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
+    else result = json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
+    if (auto stored = store->put_sequence(result_key("induction", job->id), result); !stored)
+      log_event(spdlog::level::err, "cannot store an induction", {{"request_id", rid}, {"error", stored.error().message}});
+    metrics_.observe_evaluation("induction", cancelled ? "cancelled" : outcome_of(r),
+                                std::chrono::duration<double>(Clock::now() - start).count());
+    job->state = Job::State::finished;
+    jobs_.remove(job->id);
+  });
+  if (!submitted) {
+    jobs_.remove(id);
+    metrics_.observe_evaluation("induction", "rejected", 0.0);
+    return unavailable("the evaluation queue is full; retry shortly", rid);
+  }
+  auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", progress_json(*job)}});
+  response.headers.emplace_back("Location", location);
+  return response;
+}
+
+HttpResponse Service::get_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
   const auto& id = m.params.at("id");
-  if (auto job = jobs_.find(id); job && job->state != Job::State::finished) {
+  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun) {
     const char* state = job->state == Job::State::queued ? "queued" : "running";
-    auto r = plain_json(200, {{"id", id}, {"status", job->cancel ? "cancelling" : state},
-                              {"progress", {{"evaluations", job->progress.load()}}}});
+    auto r = plain_json(200, {{"id", id}, {"status", job->cancel ? "cancelling" : state}, {"progress", progress_json(*job)}});
     r.headers.emplace_back("Retry-After", "1");
     r.headers.emplace_back("Cache-Control", "no-store");
     return r;
   }
-  if (auto body = store_->sequence(id)) return api::json_response(200, *body);
-  return api::problem(404, "Not Found", "no sequence with id '" + id + "'", {Problem{"", "unknown sequence"}}, rid);
+  if (auto body = store_->sequence(result_key(noun, id))) return api::json_response(200, *body);
+  return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'", {Problem{"", "unknown " + noun}}, rid);
 }
 
-HttpResponse Service::delete_sequence(const RouteMatch& m, const std::string& rid) {
+HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
   const auto& id = m.params.at("id");
-  if (auto job = jobs_.find(id); job && job->state != Job::State::finished) {
+  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun) {
     job->cancel = true;
     return plain_json(202, {{"id", id}, {"status", "cancelling"}});
   }
-  auto removed = store_->remove_sequence(id);
+  auto removed = store_->remove_sequence(result_key(noun, id));
   if (!removed) return api::problem(removed.error(), rid);
   if (!*removed)
-    return api::problem(404, "Not Found", "no sequence with id '" + id + "'", {Problem{"", "unknown sequence"}}, rid);
+    return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'", {Problem{"", "unknown " + noun}}, rid);
   HttpResponse r;
   r.status = 204;
   r.content_type.clear();

@@ -63,8 +63,11 @@ class Service {
                         std::function<api::Response(const api::Context&)> work);
 
   HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
-  HttpResponse get_sequence(const RouteMatch& match, const std::string& request_id);
-  HttpResponse delete_sequence(const RouteMatch& match, const std::string& request_id);
+  HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
+  // GET and DELETE of an asynchronous job's result: `noun` names it in messages ("sequence",
+  // "induction"), and the running job's progress says what it counts.
+  HttpResponse get_result(const RouteMatch& match, const std::string& request_id, const std::string& noun);
+  HttpResponse delete_result(const RouteMatch& match, const std::string& request_id, const std::string& noun);
 
   const ServerConfig& config_;
   Metrics& metrics_;

@@ -2,8 +2,8 @@
 
 namespace mpseq::server {
 
-std::shared_ptr<Job> JobRegistry::create(std::string id) {
-  auto job = std::make_shared<Job>(id);
+std::shared_ptr<Job> JobRegistry::create(std::string id, Job::Kind kind) {
+  auto job = std::make_shared<Job>(id, kind);
   std::lock_guard lock(mutex_);
   jobs_[std::move(id)] = job;
   return job;

@@ -1,6 +1,7 @@
 #pragma once
-// Asynchronous sequence jobs ("wait": false): each has a cancel flag and a progress counter the
-// evaluation updates; its finished result goes to the store, so GET finds it there afterwards.
+// Asynchronous jobs ("wait": false) — sequences and grammar inductions: each has a cancel flag and
+// progress counters the work updates; its finished result goes to the store, so GET finds it there
+// afterwards.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -14,17 +15,20 @@ namespace mpseq::server {
 
 struct Job {
   enum class State { queued, running, finished };
-  explicit Job(std::string job_id) : id(std::move(job_id)) {}
+  enum class Kind { sequence, induction };
+  explicit Job(std::string job_id, Kind job_kind = Kind::sequence) : id(std::move(job_id)), kind(job_kind) {}
   const std::string id;
+  const Kind kind;
   std::atomic<bool> cancel{false};
-  std::atomic<std::uint64_t> progress{0};
+  std::atomic<std::uint64_t> progress{0};  // evaluations of a sequence; proposals of an induction
+  std::atomic<double> best_score{-1.0 / 0.0};  // an induction's best score so far
   std::atomic<State> state{State::queued};
   const std::chrono::steady_clock::time_point created = std::chrono::steady_clock::now();
 };
 
 class JobRegistry {
  public:
-  std::shared_ptr<Job> create(std::string id);
+  std::shared_ptr<Job> create(std::string id, Job::Kind kind = Job::Kind::sequence);
   std::shared_ptr<Job> find(const std::string& id) const;
   // Forgets a job once its result is stored.
   void remove(const std::string& id);

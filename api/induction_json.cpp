@@ -1,0 +1,298 @@
+#include "api/induction_json.hpp"
+
+#include <set>
+
+#include "api/json_body.hpp"
+#include "api/library_json.hpp"
+#include "engine/grammar/names.hpp"
+#include "engine/induction/limits.hpp"
+
+namespace mpseq::api {
+
+namespace {
+
+using nlohmann::json;
+namespace limits = induction::limits;
+
+struct Problems {
+  std::vector<Problem> list;
+  void add(std::string where, std::string message) {
+    if (list.size() < 200) list.push_back({std::move(where), std::move(message)});
+  }
+  Error error(ErrorCode code = ErrorCode::invalid_input) const {
+    std::string message = list.front().where + ": " + list.front().message;
+    if (list.size() > 1) message += " (and " + std::to_string(list.size() - 1) + " more problems)";
+    return Error{code, std::move(message), list};
+  }
+};
+
+void read_terminal_list(const json& j, const std::string& where, std::vector<std::string>& out, Problems& problems) {
+  if (!j.is_array()) {
+    problems.add(where, "must be an array of terminal names");
+    return;
+  }
+  if (j.size() > limits::kMaxSequenceSymbols) {
+    problems.add(where, "a demonstration of " + std::to_string(j.size()) + " terminals; at most " +
+                            std::to_string(limits::kMaxSequenceSymbols) + " are learned from");
+    return;
+  }
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    if (!j[k].is_string()) {
+      problems.add(pointer_append(where, k), "must be a terminal name (a string)");
+      continue;
+    }
+    const auto& name = j[k].get_ref<const std::string&>();
+    if (auto defect = grammar::name_defect(name); !defect.empty())
+      problems.add(pointer_append(where, k), "terminal " + std::string(defect));
+    else
+      out.push_back(name);
+  }
+}
+
+void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problems& problems) {
+  const auto it = body.find("sequences");
+  if (it == body.end() || !it->is_array()) {
+    problems.add("/sequences", "is required: an array of demonstrations, each an array of terminal names");
+    return;
+  }
+  if (it->size() > limits::kMaxSequences) {
+    problems.add("/sequences", "more than " + std::to_string(limits::kMaxSequences) + " demonstrations");
+    return;
+  }
+  for (std::size_t k = 0; k < it->size(); ++k) {
+    const auto& entry = (*it)[k];
+    const auto where = pointer_append("/sequences", k);
+    induction::DemonstratedSequence sequence;
+    sequence.where = where;
+    if (entry.is_array()) {
+      read_terminal_list(entry, where, sequence.terminals, problems);
+    } else if (entry.is_object()) {
+      for (const auto& [key, value] : entry.items())
+        if (key != "sequence" && key != "count") problems.add(pointer_append(where, key), "unknown member; known: sequence, count");
+      if (!entry.contains("sequence")) problems.add(where + "/sequence", "is required");
+      else read_terminal_list(entry["sequence"], where + "/sequence", sequence.terminals, problems);
+      if (entry.contains("count")) {
+        const auto& c = entry["count"];
+        if (!c.is_number_integer() || c.get<long long>() < 1 ||
+            c.get<unsigned long long>() > limits::kMaxCount)
+          problems.add(where + "/count", "must be an integer from 1 to " + std::to_string(limits::kMaxCount));
+        else
+          sequence.count = c.get<std::uint64_t>();
+      }
+    } else {
+      problems.add(where, "must be an array of terminal names or {\"sequence\": [...], \"count\": N}");
+      continue;
+    }
+    if (sequence.terminals.empty() && entry.is_array() && entry.empty())
+      problems.add(where, "an empty demonstration: give at least one terminal");
+    corpus.sequences.push_back(std::move(sequence));
+  }
+}
+
+void read_terminals(const json& body, induction::SequenceCorpus& corpus, Problems& problems) {
+  const auto it = body.find("terminals");
+  if (it == body.end()) return;
+  if (!it->is_object()) {
+    problems.add("/terminals", "must be an object from terminal name to {\"primitive\"?, \"keywords\"?}");
+    return;
+  }
+  for (const auto& [name, value] : it->items()) {
+    const auto where = pointer_append("/terminals", name);
+    if (auto defect = grammar::name_defect(name); !defect.empty()) {
+      problems.add(where, "terminal " + std::string(defect));
+      continue;
+    }
+    if (!value.is_object()) {
+      problems.add(where, "must be an object {\"primitive\"?, \"keywords\"?}");
+      continue;
+    }
+    grammar::TerminalAttributes attributes;
+    for (const auto& [key, v] : value.items()) {
+      if (key == "primitive") {
+        if (!v.is_string() || !grammar::name_defect(v.get<std::string>()).empty())
+          problems.add(where + "/primitive", "must be a primitive's name");
+        else
+          attributes.primitive = v.get<std::string>();
+      } else if (key == "keywords") {
+        if (!v.is_array()) {
+          problems.add(where + "/keywords", "must be an array of keyword names");
+          continue;
+        }
+        for (std::size_t k = 0; k < v.size(); ++k) {
+          if (!v[k].is_string() || !grammar::name_defect(v[k].get<std::string>()).empty())
+            problems.add(pointer_append(where + "/keywords", k), "must be a keyword name");
+          else
+            attributes.keywords.push_back(v[k].get<std::string>());
+        }
+      } else {
+        problems.add(pointer_append(where, key), "unknown member; known: primitive, keywords");
+      }
+    }
+    corpus.terminals[name] = std::move(attributes);
+    corpus.terminal_where[name] = where;
+  }
+}
+
+// An option: a number within [lo, hi] (an integer when `integer`).
+template <class T>
+void read_number(const json& options, const char* key, T& into, double lo, double hi, bool integer, Problems& problems) {
+  const auto it = options.find(key);
+  if (it == options.end()) return;
+  const std::string where = std::string("/options/") + key;
+  if (integer ? !it->is_number_integer() : !it->is_number()) {
+    problems.add(where, integer ? "must be an integer" : "must be a number");
+    return;
+  }
+  const double v = it->get<double>();
+  if (!(v >= lo && v <= hi)) {
+    problems.add(where, "must be between " + json(lo).dump() + " and " + json(hi).dump());
+    return;
+  }
+  into = static_cast<T>(integer ? static_cast<double>(it->get<long long>()) : v);
+}
+
+void read_options(const json& body, InductionRequest& request, Problems& problems) {
+  const auto it = body.find("options");
+  if (it == body.end()) return;
+  if (!it->is_object()) {
+    problems.add("/options", "must be an object");
+    return;
+  }
+  static const std::set<std::string> known = {
+      "search",        "beam_width",   "expansions",        "patience",         "mcmc_steps",
+      "mcmc_patience", "temperature",  "max_proposals",     "max_chunk_length", "likelihood_weight",
+      "prior_weight",  "dirichlet_weight", "dirichlet_alpha", "poisson_mean",    "em_iterations",
+      "k_sigma"};
+  for (const auto& [key, value] : it->items())
+    if (!known.count(key)) problems.add(pointer_append("/options", key), "unknown option");
+  auto& o = request.options;
+  if (it->contains("search")) {
+    const auto& s = (*it)["search"];
+    const std::string v = s.is_string() ? s.get<std::string>() : "";
+    if (v == "beam") o.search = induction::SearchKind::beam;
+    else if (v == "mcmc") o.search = induction::SearchKind::mcmc;
+    else if (v == "beam_then_mcmc") o.search = induction::SearchKind::beam_then_mcmc;
+    else problems.add("/options/search", "must be \"beam\", \"mcmc\" or \"beam_then_mcmc\"");
+  }
+  const double big = static_cast<double>(induction::limits::kMaxProposals);
+  read_number(*it, "beam_width", o.beam_width, 1, static_cast<double>(induction::limits::kMaxBeamWidth), true, problems);
+  read_number(*it, "expansions", o.expansions, 1, 1000, true, problems);
+  read_number(*it, "patience", o.patience, 0, 1000, true, problems);
+  read_number(*it, "mcmc_steps", o.mcmc_steps, 0, big, true, problems);
+  read_number(*it, "mcmc_patience", o.mcmc_patience, 1, big, true, problems);
+  read_number(*it, "temperature", o.temperature, 1e-6, 1e6, false, problems);
+  read_number(*it, "max_proposals", o.max_proposals, 1, big, true, problems);
+  read_number(*it, "max_chunk_length", o.max_chunk_length, 2, 16, true, problems);
+  read_number(*it, "likelihood_weight", o.score.likelihood_weight, 0, 1e6, false, problems);
+  read_number(*it, "prior_weight", o.score.prior_weight, 0, 1e6, false, problems);
+  read_number(*it, "dirichlet_weight", o.score.dirichlet_weight, 0, 1e6, false, problems);
+  read_number(*it, "dirichlet_alpha", o.score.dirichlet_alpha, 1e-6, 1e6, false, problems);
+  read_number(*it, "poisson_mean", o.score.poisson_mean, 1e-6, 1e3, false, problems);
+  read_number(*it, "em_iterations", o.score.em_iterations, 0, 100, true, problems);
+  read_number(*it, "k_sigma", request.reach.k_sigma, 1e-6, 1e6, false, problems);
+}
+
+}  // namespace
+
+Expected<induction::SequenceCorpus> read_sequences_document(std::string_view document) {
+  const auto first = document.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos || document[first] != '{') return induction::parse_sequences_text(document);
+  auto body = parse_json_body(document);
+  if (!body) return body.take_error();
+  if (!body->is_object()) return Error::at("", "must be an object {\"sequences\": [...]}");
+  induction::SequenceCorpus corpus;
+  Problems problems;
+  read_sequences(*body, corpus, problems);
+  read_terminals(*body, corpus, problems);
+  if (!problems.list.empty()) return problems.error();
+  if (auto ok = induction::check_corpus(corpus); !ok) return ok.error();
+  return corpus;
+}
+
+Expected<InductionRequest> induction_request_from_json(const json& body, const Context& context) {
+  if (!body.is_object()) return Error::at("", "the body must be an object {\"sequences\": [...]}");
+  InductionRequest request;
+  Problems problems;
+  static const std::set<std::string> known = {"sequences", "terminals", "library", "seed", "name",
+                                              "options",   "store",     "wait"};
+  for (const auto& [key, value] : body.items())
+    if (!known.count(key)) problems.add(pointer_append("", key), "unknown member");
+  read_sequences(body, request.corpus, problems);
+  read_terminals(body, request.corpus, problems);
+  read_options(body, request, problems);
+  if (body.contains("seed")) {
+    const auto& s = body["seed"];
+    if (!s.is_number_unsigned()) problems.add("/seed", "must be an integer from 0 to 2^64 - 1");
+    else request.options.seed = s.get<std::uint64_t>();
+  }
+  if (body.contains("name")) {
+    const auto& n = body["name"];
+    if (!n.is_string() || !grammar::name_defect(n.get<std::string>()).empty())
+      problems.add("/name", "must be a name (letters, digits, _ . -)");
+    else request.options.name = n.get<std::string>();
+  }
+  for (const char* flag : {"store", "wait"})
+    if (body.contains(flag) && !body[flag].is_boolean()) problems.add(std::string("/") + flag, "must be true or false");
+  request.store = body.contains("store") && body["store"].is_boolean() && body["store"].get<bool>();
+  request.wait = !(body.contains("wait") && body["wait"].is_boolean() && !body["wait"].get<bool>());
+  if (body.contains("library")) {
+    const auto& l = body["library"];
+    if (l.is_string()) {
+      if (context.catalog) request.library = context.catalog->library(l.get<std::string>());
+      if (!request.library) problems.add("/library", "no stored library has the id or name '" + l.get<std::string>() + "'");
+    } else if (l.is_object()) {
+      auto loaded = library_from_json(l);
+      if (!loaded) {
+        for (const auto& p : loaded.error().problems) problems.add("/library" + p.where, p.message);
+        if (loaded.error().problems.empty()) problems.add("/library", loaded.error().message);
+      } else {
+        request.library = std::move(loaded).value();
+      }
+    } else {
+      problems.add("/library", "must be a stored library's id or name, or a library's JSON form");
+    }
+  }
+  if (!problems.list.empty()) return problems.error();
+  if (auto ok = induction::check_corpus(request.corpus); !ok) return ok.error();
+  return request;
+}
+
+json induction_report_json(const induction::InductionReport& report, const InductionRequest& request, double seconds) {
+  const auto& o = request.options;
+  return json{{"demonstrations", report.demonstrations},
+              {"distinct", report.distinct},
+              {"rules", report.rules},
+              {"nonterminals", report.nonterminals},
+              {"description_length", report.description_length},
+              {"log_likelihood", report.log_likelihood},
+              {"score", report.score},
+              {"initial_score", report.initial_score},
+              {"proposals", report.proposals},
+              {"accepted", report.accepted},
+              {"beam_levels", report.beam_levels},
+              {"mcmc_steps", report.mcmc_steps},
+              {"unconnectible", report.unconnectible},
+              {"connectibility", request.library != nullptr},
+              {"stopped", report.stopped},
+              {"seconds", seconds},
+              {"seed", o.seed},
+              {"options",
+               {{"search", induction::to_string(o.search)},
+                {"beam_width", o.beam_width},
+                {"expansions", o.expansions},
+                {"patience", o.patience},
+                {"mcmc_steps", o.mcmc_steps},
+                {"mcmc_patience", o.mcmc_patience},
+                {"temperature", o.temperature},
+                {"max_proposals", o.max_proposals},
+                {"max_chunk_length", o.max_chunk_length},
+                {"likelihood_weight", o.score.likelihood_weight},
+                {"prior_weight", o.score.prior_weight},
+                {"dirichlet_weight", o.score.dirichlet_weight},
+                {"dirichlet_alpha", o.score.dirichlet_alpha},
+                {"poisson_mean", o.score.poisson_mean},
+                {"em_iterations", o.score.em_iterations},
+                {"k_sigma", request.reach.k_sigma}}}};
+}
+
+}  // namespace mpseq::api
