@@ -16,14 +16,20 @@ struct Ranked {
 // Every chunk and merge of `grammar` that is new and admissible, best cheap score first.
 std::vector<Ranked> neighbours(SearchContext& context, const CandidateGrammar& grammar) {
   std::vector<Ranked> out;
+  std::size_t considered = 0;
   const auto consider = [&](CandidateGrammar candidate) {
+    // A level of a large grammar has many thousand candidates: the deadline is checked among them.
+    if ((++considered & 31) == 0 && context.exhausted()) return;
     if (!context.seen().insert(fingerprint(candidate)).second) return;
     if (!context.admissible(candidate)) return;
     const double cheap = count_score(candidate, context.options().score);
     out.push_back(Ranked{cheap, out.size(), std::move(candidate)});
   };
-  for (const auto& c : chunk_candidates(grammar, context.options().max_chunk_length)) consider(chunk(grammar, c.symbols));
-  for (std::size_t a = 0; a < grammar.nonterminal_count(); ++a)
+  for (const auto& c : chunk_candidates(grammar, context.options().max_chunk_length)) {
+    if (context.exhausted()) break;
+    consider(chunk(grammar, c.symbols));
+  }
+  for (std::size_t a = 0; a < grammar.nonterminal_count() && !context.exhausted(); ++a)
     for (std::size_t b = a + 1; b < grammar.nonterminal_count(); ++b) consider(merge(grammar, a, b));
   std::sort(out.begin(), out.end(), [](const Ranked& x, const Ranked& y) {
     return x.cheap != y.cheap ? x.cheap > y.cheap : x.order < y.order;

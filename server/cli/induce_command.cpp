@@ -1,5 +1,6 @@
 // mpseq induce --sequences FILE [--library FILE] [--seed N] [--name NAME] [--format json|text]: learn
 // a grammar from demonstrated sequences with the handler POST /v1/grammars/induce calls.
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -22,6 +23,7 @@ struct InduceArgs {
   std::string sequences, library, name, format = "json", search;
   std::uint64_t seed = 0;
   std::optional<std::uint64_t> max_proposals;
+  double time_limit = 60.0;
 };
 
 int run_induce(const InduceArgs& args) {
@@ -53,7 +55,11 @@ int run_induce(const InduceArgs& args) {
     if (!library) return emit(api::problem(library.error()));
     request.library = std::move(*library);
   }
-  const auto response = api::handle_induce(request, api::Context{}, nullptr, std::nullopt, "");
+  if (!(args.time_limit > 0.0 && args.time_limit <= 86400.0))
+    return emit_error(Error::at("--time-limit", "must be between 0 and 86400 seconds"));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(args.time_limit));
+  const auto response = api::handle_induce(request, api::Context{}, nullptr, deadline, "");
   if (args.format != "text" || response.status >= 300) return emit(response);
   std::cout << nlohmann::json::parse(response.body)["text"].get<std::string>();
   return 0;
@@ -75,6 +81,9 @@ void add_induce(CLI::App& app, int& status) {
   cmd->add_option("--name", args->name, "the learned grammar's name (default induced)");
   cmd->add_option("--search", args->search, "beam, mcmc or beam_then_mcmc (default)");
   cmd->add_option("--max-proposals", args->max_proposals, "grammars scored at most (default 20000)");
+  cmd->add_option("--time-limit", args->time_limit,
+                  "seconds after which the search stops and prints its best grammar so far")
+      ->capture_default_str();
   cmd->add_option("--format", args->format, "json (grammar and report) or text (the grammar's notation)")
       ->check(CLI::IsMember({"json", "text"}))
       ->capture_default_str();

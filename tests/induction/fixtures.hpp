@@ -12,6 +12,7 @@
 #include "api/grammar_json.hpp"
 #include "engine/grammar/parser.hpp"
 #include "engine/grammar/sampler.hpp"
+#include "engine/induction/candidate_grammar.hpp"
 #include "engine/induction/induce.hpp"
 
 namespace mpseq::induction::testing {
@@ -95,5 +96,23 @@ inline InductionResult learn(const SequenceCorpus& corpus, const InductionOption
 }
 
 inline std::string text(const grammar::GrammarSpec& spec) { return api::grammar_to_text(spec); }
+
+// The candidate grammar as a GrammarSpec with exactly the given probabilities (N0 is the start).
+inline grammar::GrammarSpec exact_spec(const CandidateGrammar& g, const std::vector<double>& p, const std::vector<std::string>& terminals) {
+  grammar::GrammarSpec spec;
+  spec.name = "chart";
+  spec.start = {"N0"};
+  std::size_t r = 0;
+  for (std::size_t a = 0; a < g.rules.size(); ++a)
+    for (const auto& rule : g.rules[a]) {
+      grammar::RuleSpec out;
+      out.lhs = "N" + std::to_string(a);
+      for (Symbol s : rule.rhs)
+        out.rhs.push_back(is_nonterminal(s) ? "N" + std::to_string(nonterminal_index(s)) : terminals[static_cast<std::size_t>(s)]);
+      out.p = p[r++];
+      spec.rules.push_back(out);
+    }
+  return spec;
+}
 
 }  // namespace mpseq::induction::testing

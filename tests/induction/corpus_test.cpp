@@ -1,0 +1,126 @@
+// Reading demonstrations: the text form and the JSON form, every problem at its line or pointer,
+// and the limits that keep every accepted input to a bounded run.
+#include "api/induction_json.hpp"
+#include "engine/induction/limits.hpp"
+#include "induction/fixtures.hpp"
+
+namespace mpseq::induction::testing {
+namespace {
+
+TEST(Corpus, TheTextFormSkipsCommentsAndBlankLinesAndKeepsTerminalDeclarations) {
+  auto corpus = parse_sequences_text(
+      "# two moves\n\npick_far close place_left open home   # the first\n"
+      "@terminal pick_far keywords=stone\n\tpick_near  close place_right open home\n");
+  ASSERT_TRUE(corpus) << corpus.error().message;
+  ASSERT_EQ(corpus->sequences.size(), 2u);
+  EXPECT_EQ(corpus->sequences[0].terminals, words("pick_far close place_left open home"));
+  EXPECT_EQ(corpus->sequences[0].where, "3");
+  EXPECT_EQ(corpus->sequences[1].terminals.front(), "pick_near");
+  ASSERT_EQ(corpus->terminals.count("pick_far"), 1u);
+  EXPECT_EQ(corpus->terminals["pick_far"].keywords, std::vector<std::string>{"stone"});
+  // The learned grammar keeps the declaration.
+  const auto result = learn(*corpus);
+  ASSERT_EQ(result.grammar.terminals.count("pick_far"), 1u);
+  EXPECT_NE(text(result.grammar).find("@terminal pick_far keywords=stone"), std::string::npos);
+}
+
+TEST(Corpus, TextProblemsNameTheirLine) {
+  const auto expect_problem = [](const std::string& text, const std::string& where, const std::string& words) {
+    auto corpus = parse_sequences_text(text);
+    ASSERT_FALSE(corpus) << text;
+    ASSERT_FALSE(corpus.error().problems.empty());
+    EXPECT_EQ(corpus.error().problems.front().where, where) << corpus.error().message;
+    EXPECT_NE(corpus.error().message.find(words), std::string::npos) << corpus.error().message;
+  };
+  expect_problem("", "", "no demonstrations");
+  expect_problem("# only a comment\n\n", "", "no demonstrations");
+  expect_problem("a b\nc d@e f\n", "2:3", "'d@e'");
+  expect_problem("a b\n@start S\n", "2:1", "only '@terminal'");
+  expect_problem("a b\n@terminal a color=red\n", "2:13", "unknown terminal attribute");
+  std::string long_line;
+  for (int k = 0; k < 10'000; ++k) long_line += "pick ";
+  expect_problem("a b\n" + long_line + "\n", "2", "at most 200");
+}
+
+TEST(Corpus, ASingleSymbolDemonstrationIsLearnedAsIs) {
+  const auto result = learn(corpus_of(std::vector<std::string>{"home", "home", "pick place home"}));
+  const auto g = build(result.grammar);
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(accepts(*g, words("home")));
+  EXPECT_TRUE(accepts(*g, words("pick place home")));
+}
+
+TEST(Corpus, TheJsonFormNamesEveryProblemByPointer) {
+  const auto read = [](const std::string& body) { return api::read_sequences_document(body); };
+  auto ok = read(R"({"sequences": [["a", "b"], {"sequence": ["a", "c"], "count": 3}],
+                     "terminals": {"a": {"primitive": "pick", "keywords": ["stone"]}}})");
+  ASSERT_TRUE(ok) << ok.error().message;
+  ASSERT_EQ(ok->sequences.size(), 2u);
+  EXPECT_EQ(ok->sequences[1].count, 3u);
+  EXPECT_EQ(ok->terminals["a"].primitive, "pick");
+  const auto pointers = [&](const std::string& body) {
+    auto r = read(body);
+    std::vector<std::string> out;
+    if (!r)
+      for (const auto& p : r.error().problems) out.push_back(p.where);
+    return out;
+  };
+  EXPECT_EQ(pointers(R"({"sequences": []})"), std::vector<std::string>{""});
+  EXPECT_EQ(pointers(R"({"sequences": [["a"], [], ["b", 3]]})"), (std::vector<std::string>{"/sequences/1", "/sequences/2/1"}));
+  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "count": 0}]})"), std::vector<std::string>{"/sequences/0/count"});
+  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "times": 2}]})"), std::vector<std::string>{"/sequences/0/times"});
+  EXPECT_EQ(pointers(R"({"sequences": [["a b"]]})"), std::vector<std::string>{"/sequences/0/0"});
+  EXPECT_EQ(pointers(R"({"sequences": [["a"]], "terminals": {"a": {"keywords": "x"}}})"),
+            std::vector<std::string>{"/terminals/a/keywords"});
+  EXPECT_FALSE(read(R"({"sequences": [["a"]])"));  // malformed JSON
+}
+
+TEST(Corpus, RequestOptionsAreCheckedWithTheirPointers) {
+  const api::Context context;
+  const auto problem_at = [&](const std::string& body) {
+    auto r = api::induction_request_from_json(nlohmann::json::parse(body), context);
+    return r ? std::string("accepted") : r.error().problems.front().where;
+  };
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"beam_width": 0}})"), "/options/beam_width");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"search": "greedy"}})"), "/options/search");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"speed": 1}})"), "/options/speed");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "seed": -1})"), "/seed");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "library": "nowhere"})"), "/library");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "name": "two words"})"), "/name");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"max_proposals": 5, "search": "beam"}})"), "accepted");
+}
+
+TEST(Corpus, TheLargestAcceptedInputsEndInABoundedRun) {
+  // 100 000 demonstrations (the limit) over 1 000 distinct ones (the distinct limit) of 200
+  // terminals (the largest terminal set: 97 + 11, and the longest demonstration) stop at the
+  // deadline with the best grammar so far; one more demonstration is refused at once.
+  SequenceCorpus corpus;
+  for (std::size_t k = 0; k < limits::kMaxSequences; ++k) {
+    const auto d = k % limits::kMaxDistinctSequences;
+    std::vector<std::string> terminals = {"t" + std::to_string(d % 97), "u" + std::to_string(d / 97)};
+    if (d == 0) terminals.resize(limits::kMaxSequenceSymbols, "home");
+    corpus.sequences.push_back({terminals, 1, ""});
+  }
+  InductionControl control;
+  control.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  auto result = induce(corpus, {}, nullptr, control);
+  ASSERT_TRUE(result) << result.error().message;
+  EXPECT_EQ(result->report.stopped, "deadline");
+  EXPECT_EQ(result->report.distinct, limits::kMaxDistinctSequences);
+  corpus.sequences.push_back({{"a"}, 1, ""});
+  auto refused = induce(corpus);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::limit_exceeded);
+}
+
+TEST(Corpus, ACancelledRunStopsWithCancelled) {
+  std::atomic<bool> cancel{true};
+  InductionControl control;
+  control.cancel = &cancel;
+  auto result = induce(corpus_of(std::vector<std::string>{"a b", "a b a b"}), {}, nullptr, control);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().code, ErrorCode::cancelled);
+}
+
+}  // namespace
+}  // namespace mpseq::induction::testing
