@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include "engine/induction/rounding.hpp"
+
 namespace mpseq::induction {
 
 namespace {
@@ -42,24 +44,6 @@ void inline_helpers(Readable& g) {
       changed = true;
     }
   }
-}
-
-// Four decimals, none below 1e-4, the largest absorbing the rounding so the sum is 1.
-std::vector<double> rounded(const std::vector<double>& p) {
-  std::vector<double> out(p.size());
-  if (p.size() == 1) return {1.0};
-  std::size_t largest = 0;
-  long total = 0;
-  std::vector<long> units(p.size());
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    units[k] = std::max(1L, std::lround(p[k] * 10000.0));
-    if (p[k] > p[largest]) largest = k;
-  }
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (k != largest) total += units[k];
-  units[largest] = std::max(1L, 10000L - total);
-  for (std::size_t k = 0; k < p.size(); ++k) out[k] = static_cast<double>(units[k]) / 10000.0;
-  return out;
 }
 
 std::string common_prefix_name(const std::vector<std::string>& names) {
