@@ -107,6 +107,7 @@ void read_terminals(const json& body, induction::SequenceCorpus& corpus, Problem
       continue;
     }
     grammar::TerminalAttributes attributes;
+    attributes.primitive = name;  // as in the notation: a terminal runs the primitive of its own name
     for (const auto& [key, v] : value.items()) {
       if (key == "primitive") {
         if (!v.is_string() || !grammar::name_defect(v.get<std::string>()).empty())
