@@ -24,6 +24,7 @@ async function call(method, url, body) {
 
 export const getJSON = (url) => call('GET', url);
 export const postJSON = (url, body) => call('POST', url, body);
+export const deleteJSON = (url) => call('DELETE', url);
 
 // Every item of a paginated collection ({"items": [...], "next": cursor}).
 export async function listAll(collection, limit = 100) {

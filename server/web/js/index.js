@@ -118,8 +118,11 @@ async function main() {
   resourceList($('grammars'), grammars.items, $('f-grammar'), showGrammar);
   resourceList($('libraries'), libraries.items, $('f-library'), () => {});
   const preferred = (items) => (items.find((i) => i.name === 'tictactoe') || items[0] || {}).id;
+  // "/?grammar=ID" (the "Learn a grammar" page's "Sequence with it") selects that grammar.
+  const wanted = new URLSearchParams(window.location.search).get('grammar');
+  const asked = wanted && grammars.items.find((i) => i.id === wanted || i.name === wanted);
   if (grammars.items.length) {
-    $('f-grammar').value = preferred(grammars.items);
+    $('f-grammar').value = asked ? asked.id : preferred(grammars.items);
     showGrammar($('f-grammar').value);
   }
   if (libraries.items.length) $('f-library').value = preferred(libraries.items);

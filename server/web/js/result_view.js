@@ -16,7 +16,8 @@ function allNodes(root) {
   return out;
 }
 
-function treeSection(root, caption) {
+// A tree in its card: the drawing, the selected node's attributes and every node's attributes.
+export function treeSection(root, caption) {
   const details = h('div', {class: 'node-details'},
     h('p', {class: 'muted', text: 'Select a node to see all of its attributes.'}));
   const holder = h('div', {class: 'tree-holder'});
