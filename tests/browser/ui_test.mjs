@@ -1,8 +1,10 @@
 // The web UI in real headless Chromium (Debian's chromium driven by playwright-core): starts the
 // real `mpseq serve` with the tic-tac-toe example preloaded, loads "/", runs a request and sees its
 // tree, runs an unsolvable one and sees the explanation, plays a whole game on "/tictactoe" by
-// clicking and sees each robot move's tree and plot, checks phone-sized layouts, and fails on any
-// console error. Screenshots go to tests/browser/artifacts/.
+// clicking and sees each robot move's tree and plot, learns a grammar on "/induce.html" from the
+// tic-tac-toe demonstrations (its text, report and a demonstration's tree, sequencing with it, a bad
+// terminal's problem at its place, progress and Cancel), checks phone-sized layouts, and fails on any
+// console error the page did not expect. Screenshots go to tests/browser/artifacts/.
 //
 //   node ui_test.mjs [path/to/mpseq]        (default: ../../build/mpseq)
 // Exit 0 when every check passed, 1 when one failed, 77 when Chromium or playwright-core is missing
@@ -89,8 +91,13 @@ try {
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
+  // page.expectedErrors: console errors a step provokes on purpose (the browser logs every 4xx answer).
   const watch = (page, name) => {
-    page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${name}: ${m.text()}`); });
+    page.expectedErrors = [];
+    page.on('console', (m) => {
+      if (m.type() === 'error' && !page.expectedErrors.some((re) => re.test(m.text())))
+        consoleErrors.push(`${name}: ${m.text()}`);
+    });
     page.on('pageerror', (e) => consoleErrors.push(`${name}: uncaught ${e.message}`));
     page.on('requestfailed', (r) => consoleErrors.push(`${name}: request failed ${r.url()}`));
     return page;
@@ -175,8 +182,105 @@ try {
   check('the result is shown', /won|draw/i.test(status), status);
   await game.screenshot({path: path.join(artifacts, 'tictactoe-end-1280x800.png'), fullPage: true});
 
+  // --- "/induce.html": learn a grammar from demonstrations, see it, parse one, sequence with it ---
+  const learn = watch(await context.newPage(), 'induce');
+  await learn.goto(`${base}/induce.html`);
+  await learn.waitForSelector('body[data-ready="true"]', {timeout: 20000});
+  const example = fs.readFileSync(path.join(root, 'examples/tictactoe/sequences.txt'), 'utf8');
+  check('learn: the demonstrations start as examples/tictactoe/sequences.txt',
+    (await learn.locator('#demos').inputValue()) === example);
+  const uploaded = 'a b c\na b b c\n';
+  await learn.setInputFiles('#demo-file', {name: 'tiny.txt', mimeType: 'text/plain', buffer: Buffer.from(uploaded)});
+  await learn.waitForFunction((t) => document.getElementById('demos').value === t, uploaded, {timeout: 5000});
+  check('learn: a loaded .txt file fills the demonstrations', true,
+    await learn.locator('#file-message').innerText());
+  await learn.click('#use-example');
+  await learn.click('#learn');
+  await learn.waitForSelector('body[data-induction="finished"]', {timeout: 60000});
+  const learnedText = await learn.locator('#grammar-text').innerText();
+  check('learn: the grammar text has START and pick_far', learnedText.includes('START ->') && learnedText.includes('pick_far'),
+    learnedText.split('\n').slice(0, 4).join(' / '));
+  const figure = (key) => learn.locator(`.report [data-key="${key}"] .value`).innerText();
+  check('learn: the report counts 24 demonstrations', (await figure('demonstrations')) === '24');
+  check('learn: the report counts 4 distinct ones', (await figure('distinct')) === '4');
+  check('learn: the report shows the score', /^-?\d/.test(await figure('score')), await figure('score'));
+  await learn.waitForSelector('#demo-tree svg.tree g.node', {timeout: 20000});
+  const demos = await learn.locator('#demo-select option').allTextContents();
+  check('learn: one choice per distinct demonstration', demos.length === 4, demos.join(' | '));
+  await learn.selectOption('#demo-select', '2');
+  const chosen = demos[2].split(/\s+×/)[0].trim();
+  await learn.waitForFunction((t) => {
+    const holder = document.getElementById('demo-tree');
+    return holder.dataset.terminals === t && holder.querySelector('svg.tree g.node');
+  }, chosen, {timeout: 20000});
+  const demoTree = await learn.locator('#demo-tree svg.tree').textContent();
+  const demoNodes = await learn.locator('#demo-tree svg.tree g.node').count();
+  check('learn: choosing a demonstration draws its parse tree',
+    demoNodes >= 6 && demoTree.includes('START') && chosen.split(' ').every((t) => demoTree.includes(t)),
+    `${demoNodes} nodes for "${chosen}"`);
+  await learn.screenshot({path: path.join(artifacts, 'induce-finished-1280x800.png'), fullPage: true});
+
+  const learnedId = await learn.evaluate(() => new URLSearchParams(
+    new URL(document.getElementById('sequence-with-it').href).search).get('grammar'));
+  await learn.click('#sequence-with-it');
+  await learn.waitForSelector('body[data-ready="true"]', {timeout: 20000});
+  check('learn: "Sequence with it" opens the sequencer with the learned grammar',
+    new URL(learn.url()).pathname === '/' && (await learn.locator('#f-grammar').inputValue()) === learnedId, learn.url());
+  await learn.click('#run');
+  await learn.waitForSelector('#result svg.tree', {timeout: 20000});
+  const sequencedTree = await learn.locator('#result svg.tree').textContent();
+  check('learn: the learned grammar sequences the tic-tac-toe scene',
+    sequencedTree.includes('PICK') && sequencedTree.includes('PLACE'), sequencedTree);
+
+  await learn.goto(`${base}/induce.html`);
+  await learn.waitForSelector('body[data-ready="true"]', {timeout: 20000});
+  const bad = example.replace('pick_near close place_left open home', 'pick_near bad@name place_left open home');
+  const badLine = bad.split('\n').findIndex((l) => l.includes('bad@name')) + 1;
+  await learn.fill('#demos', bad);
+  learn.expectedErrors = [/status of 422/];
+  await learn.click('#learn');
+  await learn.waitForSelector('body[data-induction="rejected"] #induce-problem .problem-box', {timeout: 20000});
+  learn.expectedErrors = [];
+  const problem = await learn.locator('#induce-problem').innerText();
+  check('learn: a bad terminal is shown with its line and word',
+    problem.includes(`line ${badLine}, word 2 “bad@name”`) && /character other than/.test(problem) &&
+    problem.includes('/sequences/3/1'), problem.replace(/\s+/g, ' '));
+  await learn.locator('#induce-problem button.place').first().click();
+  const selected = await learn.evaluate(() => {
+    const area = document.getElementById('demos');
+    return area.value.slice(area.selectionStart, area.selectionEnd);
+  });
+  check('learn: clicking the place selects the bad terminal', selected === 'bad@name', selected);
+  await learn.screenshot({path: path.join(artifacts, 'induce-problem-1280x800.png'), fullPage: true});
+  await learn.fill('#demos', 'a b c\n@termnal a keywords=x\n');
+  await learn.click('#learn');
+  await learn.waitForFunction(() => /only '@terminal' lines/.test(document.getElementById('induce-problem').innerText));
+  check('learn: a malformed line is told before anything is sent',
+    (await learn.locator('#induce-problem').innerText()).includes('line 2'));
+
+  // A search long enough to watch (100 distinct noisy demonstrations: about 15 s on 2 cores):
+  // progress while it runs, then Cancel.
+  let x = 12345;
+  const next = (n) => ((x = (x * 1103515245 + 12345) % 2147483648) >> 16) % n;
+  const noisy = Array.from({length: 100}, () => Array.from({length: 3 + next(10)}, () => 'abcdefgh'[next(8)]).join(' '));
+  await learn.fill('#demos', noisy.join('\n'));
+  await learn.selectOption('#i-library', '');  // its primitives are not a to h
+  await learn.click('#learn');
+  await learn.waitForFunction(() => {
+    const p = document.querySelector('#induce-progress [data-proposals]');
+    return (p && Number(p.dataset.proposals) > 0) || !/^(submitting|queued|running)$/.test(document.body.dataset.induction);
+  }, null, {timeout: 30000});
+  const progress = await learn.locator('#induce-progress').innerText();
+  check('learn: progress shows proposals and the best score while it runs',
+    /queued|running/.test(progress) && /\d+ proposals/.test(progress) && /best score -?\d/.test(progress), progress);
+  await learn.click('#cancel');
+  await learn.waitForSelector('body[data-induction="cancelled"], body[data-induction="finished"]', {timeout: 30000});
+  check('learn: Cancel stops the search', (await learn.evaluate(() => document.body.dataset.induction)) === 'cancelled' &&
+    (await learn.locator('#induction').innerText()).includes('cancelled'));
+  await learn.close();
+
   // --- phone-sized screens ---
-  for (const [name, url] of [['index', '/'], ['tictactoe', '/tictactoe']]) {
+  for (const [name, url] of [['index', '/'], ['tictactoe', '/tictactoe'], ['induce', '/induce.html']]) {
     const phone = watch(await context.newPage(), `${name}-phone`);
     await phone.setViewportSize({width: 390, height: 844});
     await phone.goto(`${base}${url}`);
@@ -184,6 +288,9 @@ try {
     if (name === 'tictactoe') {
       await phone.locator('#board button[data-field="4"]').click();
       await phone.waitForFunction(() => Number(document.body.dataset.robotMoves) > 0, null, {timeout: 20000});
+    } else if (name === 'induce') {
+      await phone.click('#learn');
+      await phone.waitForSelector('#demo-tree svg.tree', {timeout: 60000});
     } else {
       await phone.click('#run');
       await phone.waitForSelector('#result svg.tree', {timeout: 20000});
