@@ -3,6 +3,9 @@
 // a cancelled one, and bad input answered as pointed problems.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -207,6 +210,50 @@ TEST_F(InduceTest, BadInputIsAPointedProblem) {
   expect(R"({"sequences": [["pick_far", "teleport"]], "library": "tictactoe"})", 422, "/library");
   json long_one = {{"sequences", {std::vector<std::string>(10000, "pick_far")}}};
   expect(long_one.dump(), 422, "/sequences/0");
+}
+
+// The CLI, the other transport over the same handler: text and JSON output, and a bad file's line.
+struct Run {
+  int status;
+  std::string output;
+};
+Run run_cli(const std::string& arguments) {
+  const std::string command = mpseq_binary() + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(InduceCliTest, TheCommandLineLearnsTheSameGrammarAsTheService) {
+  const auto examples = source_dir() + "/examples/tictactoe/";
+  const auto text = run_cli("induce --sequences " + examples + "sequences.txt --library " + examples +
+                            "library.json --format text");
+  EXPECT_EQ(text.status, 0) << text.output;
+  EXPECT_NE(text.output.find("START -> PICK close PLACE open home (1.00)"), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find("@terminal pick_far keywords=stone"), std::string::npos) << text.output;
+  const auto as_json = run_cli("induce --sequences " + examples + "sequences.txt --seed 3");
+  ASSERT_EQ(as_json.status, 0) << as_json.output;
+  const auto answer = json::parse(as_json.output, nullptr, false);
+  ASSERT_TRUE(answer.is_object()) << as_json.output;
+  EXPECT_EQ(answer["report"]["demonstrations"], 24);
+  EXPECT_EQ(answer["report"]["seed"], 3);
+  EXPECT_EQ(answer["grammar"]["id"].get<std::string>().size(), 64u);
+
+  const auto dir = make_temp_dir("mpseq-induce-cli");
+  std::ofstream(dir + "/bad.txt") << "pick place home\npick pl@ce home\n";
+  const auto bad = run_cli("induce --sequences " + dir + "/bad.txt");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("2:6"), std::string::npos) << bad.output;
+  std::ofstream(dir + "/empty.txt") << "# nothing demonstrated\n";
+  const auto empty = run_cli("induce --sequences " + dir + "/empty.txt");
+  EXPECT_EQ(empty.status, 1) << empty.output;
+  EXPECT_NE(empty.output.find("no demonstrations"), std::string::npos) << empty.output;
+  const auto missing = run_cli("induce --sequences " + dir + "/missing.txt");
+  EXPECT_EQ(missing.status, 1) << missing.output;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
