@@ -9,7 +9,8 @@
 namespace mpseq::api {
 
 Response handle_induce(const InductionRequest& request, const Context& context, ResourceStore* store,
-                       std::optional<std::chrono::steady_clock::time_point> deadline, const std::string& request_id) {
+                       std::optional<std::chrono::steady_clock::time_point> deadline,
+                       const std::string& request_id) {
   const auto started = std::chrono::steady_clock::now();
   std::optional<induction::Connectibility> connectibility;
   if (request.library) {
@@ -17,7 +18,8 @@ Response handle_induce(const InductionRequest& request, const Context& context, 
     for (const auto& s : request.corpus.sequences)
       for (const auto& t : s.terminals)
         if (std::find(terminals.begin(), terminals.end(), t) == terminals.end()) terminals.push_back(t);
-    auto table = induction::connectibility(*request.library, terminals, request.corpus.terminals, request.reach);
+    auto table =
+        induction::connectibility(*request.library, terminals, request.corpus.terminals, request.reach);
     if (!table) {
       auto error = table.take_error();
       for (auto& p : error.problems) p.where = "/library";
@@ -30,7 +32,8 @@ Response handle_induce(const InductionRequest& request, const Context& context, 
   control.proposals = context.progress;
   control.best_score = context.best_score;
   control.deadline = deadline;
-  auto result = induction::induce(request.corpus, request.options, connectibility ? &*connectibility : nullptr, control);
+  auto result = induction::induce(request.corpus, request.options,
+                                  connectibility ? &*connectibility : nullptr, control);
   if (!result) {
     if (result.error().code == ErrorCode::cancelled)
       return problem(499, "Client Closed Request", "the induction was cancelled", {}, request_id);

@@ -15,6 +15,7 @@ namespace mpseq::api {
 // Location (200 when the same grammar was stored before). A run cut by `deadline` answers the best
 // grammar found so far, its report saying "stopped": "deadline"; a cancelled one is 499.
 Response handle_induce(const InductionRequest& request, const Context& context, ResourceStore* store,
-                       std::optional<std::chrono::steady_clock::time_point> deadline, const std::string& request_id);
+                       std::optional<std::chrono::steady_clock::time_point> deadline,
+                       const std::string& request_id);
 
 }  // namespace mpseq::api

@@ -26,7 +26,8 @@ struct Problems {
   }
 };
 
-void read_terminal_list(const json& j, const std::string& where, std::vector<std::string>& out, Problems& problems) {
+void read_terminal_list(const json& j, const std::string& where, std::vector<std::string>& out,
+                        Problems& problems) {
   if (!j.is_array()) {
     problems.add(where, "must be an array of terminal names");
     return;
@@ -68,9 +69,12 @@ void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problem
       read_terminal_list(entry, where, sequence.terminals, problems);
     } else if (entry.is_object()) {
       for (const auto& [key, value] : entry.items())
-        if (key != "sequence" && key != "count") problems.add(pointer_append(where, key), "unknown member; known: sequence, count");
-      if (!entry.contains("sequence")) problems.add(where + "/sequence", "is required");
-      else read_terminal_list(entry["sequence"], where + "/sequence", sequence.terminals, problems);
+        if (key != "sequence" && key != "count")
+          problems.add(pointer_append(where, key), "unknown member; known: sequence, count");
+      if (!entry.contains("sequence"))
+        problems.add(where + "/sequence", "is required");
+      else
+        read_terminal_list(entry["sequence"], where + "/sequence", sequence.terminals, problems);
       if (entry.contains("count")) {
         const auto& c = entry["count"];
         if (!c.is_number_integer() || c.get<long long>() < 1 ||
@@ -136,7 +140,8 @@ void read_terminals(const json& body, induction::SequenceCorpus& corpus, Problem
 
 // An option: a number within [lo, hi] (an integer when `integer`).
 template <class T>
-void read_number(const json& options, const char* key, T& into, double lo, double hi, bool integer, Problems& problems) {
+void read_number(const json& options, const char* key, T& into, double lo, double hi, bool integer,
+                 Problems& problems) {
   const auto it = options.find(key);
   if (it == options.end()) return;
   const std::string where = std::string("/options/") + key;
@@ -160,23 +165,28 @@ void read_options(const json& body, InductionRequest& request, Problems& problem
     return;
   }
   static const std::set<std::string> known = {
-      "search",        "beam_width",   "expansions",        "patience",         "mcmc_steps",
-      "mcmc_patience", "temperature",  "max_proposals",     "max_chunk_length", "likelihood_weight",
-      "prior_weight",  "dirichlet_weight", "dirichlet_alpha", "poisson_mean",    "em_iterations",
-      "k_sigma"};
+      "search",           "beam_width",        "expansions",    "patience",
+      "mcmc_steps",       "mcmc_patience",     "temperature",   "max_proposals",
+      "max_chunk_length", "likelihood_weight", "prior_weight",  "dirichlet_weight",
+      "dirichlet_alpha",  "poisson_mean",      "em_iterations", "k_sigma"};
   for (const auto& [key, value] : it->items())
     if (!known.count(key)) problems.add(pointer_append("/options", key), "unknown option");
   auto& o = request.options;
   if (it->contains("search")) {
     const auto& s = (*it)["search"];
     const std::string v = s.is_string() ? s.get<std::string>() : "";
-    if (v == "beam") o.search = induction::SearchKind::beam;
-    else if (v == "mcmc") o.search = induction::SearchKind::mcmc;
-    else if (v == "beam_then_mcmc") o.search = induction::SearchKind::beam_then_mcmc;
-    else problems.add("/options/search", "must be \"beam\", \"mcmc\" or \"beam_then_mcmc\"");
+    if (v == "beam")
+      o.search = induction::SearchKind::beam;
+    else if (v == "mcmc")
+      o.search = induction::SearchKind::mcmc;
+    else if (v == "beam_then_mcmc")
+      o.search = induction::SearchKind::beam_then_mcmc;
+    else
+      problems.add("/options/search", "must be \"beam\", \"mcmc\" or \"beam_then_mcmc\"");
   }
   const double big = static_cast<double>(induction::limits::kMaxProposals);
-  read_number(*it, "beam_width", o.beam_width, 1, static_cast<double>(induction::limits::kMaxBeamWidth), true, problems);
+  read_number(*it, "beam_width", o.beam_width, 1, static_cast<double>(induction::limits::kMaxBeamWidth), true,
+              problems);
   read_number(*it, "expansions", o.expansions, 1, 1000, true, problems);
   read_number(*it, "patience", o.patience, 0, 1000, true, problems);
   read_number(*it, "mcmc_steps", o.mcmc_steps, 0, big, true, problems);
@@ -197,7 +207,8 @@ void read_options(const json& body, InductionRequest& request, Problems& problem
 
 Expected<induction::SequenceCorpus> read_sequences_document(std::string_view document) {
   const auto first = document.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos || document[first] != '{') return induction::parse_sequences_text(document);
+  if (first == std::string_view::npos || document[first] != '{')
+    return induction::parse_sequences_text(document);
   auto body = parse_json_body(document);
   if (!body) return body.take_error();
   if (!body->is_object()) return Error::at("", "must be an object {\"sequences\": [...]}");
@@ -214,8 +225,8 @@ Expected<InductionRequest> induction_request_from_json(const json& body, const C
   if (!body.is_object()) return Error::at("", "the body must be an object {\"sequences\": [...]}");
   InductionRequest request;
   Problems problems;
-  static const std::set<std::string> known = {"sequences", "terminals", "library", "seed", "name",
-                                              "options",   "store",     "wait"};
+  static const std::set<std::string> known = {"sequences", "terminals", "library", "seed",
+                                              "name",      "options",   "store",   "wait"};
   for (const auto& [key, value] : body.items())
     if (!known.count(key)) problems.add(pointer_append("", key), "unknown member");
   read_sequences(body, request.corpus, problems);
@@ -223,24 +234,29 @@ Expected<InductionRequest> induction_request_from_json(const json& body, const C
   read_options(body, request, problems);
   if (body.contains("seed")) {
     const auto& s = body["seed"];
-    if (!s.is_number_unsigned()) problems.add("/seed", "must be an integer from 0 to 2^64 - 1");
-    else request.options.seed = s.get<std::uint64_t>();
+    if (!s.is_number_unsigned())
+      problems.add("/seed", "must be an integer from 0 to 2^64 - 1");
+    else
+      request.options.seed = s.get<std::uint64_t>();
   }
   if (body.contains("name")) {
     const auto& n = body["name"];
     if (!n.is_string() || !grammar::name_defect(n.get<std::string>()).empty())
       problems.add("/name", "must be a name (letters, digits, _ . -)");
-    else request.options.name = n.get<std::string>();
+    else
+      request.options.name = n.get<std::string>();
   }
   for (const char* flag : {"store", "wait"})
-    if (body.contains(flag) && !body[flag].is_boolean()) problems.add(std::string("/") + flag, "must be true or false");
+    if (body.contains(flag) && !body[flag].is_boolean())
+      problems.add(std::string("/") + flag, "must be true or false");
   request.store = body.contains("store") && body["store"].is_boolean() && body["store"].get<bool>();
   request.wait = !(body.contains("wait") && body["wait"].is_boolean() && !body["wait"].get<bool>());
   if (body.contains("library")) {
     const auto& l = body["library"];
     if (l.is_string()) {
       if (context.catalog) request.library = context.catalog->library(l.get<std::string>());
-      if (!request.library) problems.add("/library", "no stored library has the id or name '" + l.get<std::string>() + "'");
+      if (!request.library)
+        problems.add("/library", "no stored library has the id or name '" + l.get<std::string>() + "'");
     } else if (l.is_object()) {
       auto loaded = library_from_json(l);
       if (!loaded) {
@@ -258,7 +274,8 @@ Expected<InductionRequest> induction_request_from_json(const json& body, const C
   return request;
 }
 
-json induction_report_json(const induction::InductionReport& report, const InductionRequest& request, double seconds) {
+json induction_report_json(const induction::InductionReport& report, const InductionRequest& request,
+                           double seconds) {
   const auto& o = request.options;
   return json{{"demonstrations", report.demonstrations},
               {"distinct", report.distinct},

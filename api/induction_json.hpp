@@ -38,7 +38,7 @@ Expected<InductionRequest> induction_request_from_json(const nlohmann::json& bod
 // or the request's JSON form (only "sequences" and "terminals" are read), told apart by a leading '{'.
 Expected<induction::SequenceCorpus> read_sequences_document(std::string_view document);
 
-nlohmann::json induction_report_json(const induction::InductionReport& report, const InductionRequest& request,
-                                     double seconds);
+nlohmann::json induction_report_json(const induction::InductionReport& report,
+                                     const InductionRequest& request, double seconds);
 
 }  // namespace mpseq::api

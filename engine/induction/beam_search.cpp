@@ -37,7 +37,9 @@ std::vector<Ranked> neighbours(SearchContext& context, const CandidateGrammar& g
   return out;
 }
 
-bool better(const ScoredGrammar& x, const ScoredGrammar& y) { return x.score.total > y.score.total; }
+bool better(const ScoredGrammar& x, const ScoredGrammar& y) {
+  return x.score.total > y.score.total;
+}
 
 }  // namespace
 
@@ -52,7 +54,8 @@ ScoredGrammar beam_search(SearchContext& context, const ScoredGrammar& start) {
     for (const auto& kept : beam) {
       auto ranked = neighbours(context, kept.grammar);
       const auto take = std::min(ranked.size(), options.expansions);
-      for (std::size_t k = 0; k < take && !context.exhausted(); ++k) level.push_back(context.score(std::move(ranked[k].grammar)));
+      for (std::size_t k = 0; k < take && !context.exhausted(); ++k)
+        level.push_back(context.score(std::move(ranked[k].grammar)));
     }
     if (level.empty()) break;
     ++context.report().beam_levels;

@@ -105,7 +105,8 @@ bool has_unit_cycle(const CandidateGrammar& grammar) {
   std::vector<std::vector<std::size_t>> edges(n);
   for (std::size_t a = 0; a < n; ++a)
     for (const auto& rule : grammar.rules[a])
-      if (rule.rhs.size() == 1 && is_nonterminal(rule.rhs[0])) edges[a].push_back(nonterminal_index(rule.rhs[0]));
+      if (rule.rhs.size() == 1 && is_nonterminal(rule.rhs[0]))
+        edges[a].push_back(nonterminal_index(rule.rhs[0]));
   // Iterative depth-first search with three colours.
   std::vector<int> colour(n, 0);
   for (std::size_t root = 0; root < n; ++root) {
@@ -148,7 +149,8 @@ std::vector<bool> adjacent_terminals(const CandidateGrammar& grammar) {
     changed = false;
     for (std::size_t a = 0; a < n; ++a)
       for (const auto& rule : grammar.rules[a]) {
-        const auto spread = [&](Symbol s, std::vector<bool>& into, const std::vector<std::vector<bool>>& from) {
+        const auto spread = [&](Symbol s, std::vector<bool>& into,
+                                const std::vector<std::vector<bool>>& from) {
           if (!is_nonterminal(s)) {
             if (!into[static_cast<std::size_t>(s)]) changed = into[static_cast<std::size_t>(s)] = true;
             return;
@@ -167,10 +169,14 @@ std::vector<bool> adjacent_terminals(const CandidateGrammar& grammar) {
       for (std::size_t k = 0; k + 1 < rule.rhs.size(); ++k) {
         const Symbol x = rule.rhs[k], y = rule.rhs[k + 1];
         std::vector<bool> ends(t, false), begins(t, false);
-        if (is_nonterminal(x)) ends = last[nonterminal_index(x)];
-        else ends[static_cast<std::size_t>(x)] = true;
-        if (is_nonterminal(y)) begins = first[nonterminal_index(y)];
-        else begins[static_cast<std::size_t>(y)] = true;
+        if (is_nonterminal(x))
+          ends = last[nonterminal_index(x)];
+        else
+          ends[static_cast<std::size_t>(x)] = true;
+        if (is_nonterminal(y))
+          begins = first[nonterminal_index(y)];
+        else
+          begins[static_cast<std::size_t>(y)] = true;
         for (std::size_t a = 0; a < t; ++a)
           if (ends[a])
             for (std::size_t b = 0; b < t; ++b)

@@ -10,9 +10,15 @@ namespace mpseq::induction {
 
 // >= 0: a terminal's index; < 0: nonterminal -(n + 1).
 using Symbol = std::int32_t;
-inline bool is_nonterminal(Symbol s) { return s < 0; }
-inline Symbol nonterminal_symbol(std::size_t n) { return -static_cast<Symbol>(n) - 1; }
-inline std::size_t nonterminal_index(Symbol s) { return static_cast<std::size_t>(-(s + 1)); }
+inline bool is_nonterminal(Symbol s) {
+  return s < 0;
+}
+inline Symbol nonterminal_symbol(std::size_t n) {
+  return -static_cast<Symbol>(n) - 1;
+}
+inline std::size_t nonterminal_index(Symbol s) {
+  return static_cast<std::size_t>(-(s + 1));
+}
 
 struct CandidateRule {
   std::vector<Symbol> rhs;

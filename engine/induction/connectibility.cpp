@@ -11,21 +11,24 @@ bool Connectibility::allows(const std::string& a, const std::string& b) const {
   const auto ib = std::find(terminals.begin(), terminals.end(), b);
   if (ia == terminals.end() || ib == terminals.end()) return true;  // unknown to the table: unrestricted
   const auto n = terminals.size();
-  return follows[static_cast<std::size_t>(ia - terminals.begin()) * n + static_cast<std::size_t>(ib - terminals.begin())];
+  return follows[static_cast<std::size_t>(ia - terminals.begin()) * n +
+                 static_cast<std::size_t>(ib - terminals.begin())];
 }
 
-Expected<Connectibility> connectibility(const primitives::Library& library, const std::vector<std::string>& terminals,
+Expected<Connectibility> connectibility(const primitives::Library& library,
+                                        const std::vector<std::string>& terminals,
                                         const std::map<std::string, grammar::TerminalAttributes>& declared,
                                         const primitives::ReachOptions& reach) {
   std::vector<primitives::PrimitivePtr> primitive;
   std::vector<Problem> problems;
   for (const auto& t : terminals) {
     const auto it = declared.find(t);
-    const std::string& name = it != declared.end() && !it->second.primitive.empty() ? it->second.primitive : t;
+    const std::string& name =
+        it != declared.end() && !it->second.primitive.empty() ? it->second.primitive : t;
     auto found = library.find(name);
     if (!found)
-      problems.push_back({"", "terminal '" + t + "' runs primitive '" + name + "', which library '" + library.name +
-                                  "' does not have"});
+      problems.push_back({"", "terminal '" + t + "' runs primitive '" + name + "', which library '" +
+                                  library.name + "' does not have"});
     primitive.push_back(std::move(found));
   }
   if (!problems.empty()) {
@@ -40,7 +43,8 @@ Expected<Connectibility> connectibility(const primitives::Library& library, cons
   for (std::size_t a = 0; a < n; ++a) {
     // The whole end state: every dimension given, as the evaluation's transition point.
     const primitives::Point end = evaluation::full_point(primitive[a]->endpoint());
-    for (std::size_t b = 0; b < n; ++b) out.follows[a * n + b] = primitive[b]->reach(end, 0.0, reach).reachable;
+    for (std::size_t b = 0; b < n; ++b)
+      out.follows[a * n + b] = primitive[b]->reach(end, 0.0, reach).reachable;
   }
   return out;
 }

@@ -21,7 +21,8 @@ struct Connectibility {
 
 // Over the given terminals, each running the primitive its declaration names (or its own name).
 // Fails naming every terminal whose primitive the library lacks.
-Expected<Connectibility> connectibility(const primitives::Library& library, const std::vector<std::string>& terminals,
+Expected<Connectibility> connectibility(const primitives::Library& library,
+                                        const std::vector<std::string>& terminals,
                                         const std::map<std::string, grammar::TerminalAttributes>& declared,
                                         const primitives::ReachOptions& reach = {});
 

@@ -16,9 +16,12 @@ namespace mpseq::induction {
 
 const char* to_string(SearchKind kind) {
   switch (kind) {
-    case SearchKind::beam: return "beam";
-    case SearchKind::mcmc: return "mcmc";
-    case SearchKind::beam_then_mcmc: return "beam_then_mcmc";
+    case SearchKind::beam:
+      return "beam";
+    case SearchKind::mcmc:
+      return "mcmc";
+    case SearchKind::beam_then_mcmc:
+      return "beam_then_mcmc";
   }
   return "beam_then_mcmc";
 }
@@ -28,7 +31,8 @@ namespace {
 Expected<void> check_options(const InductionOptions& o) {
   std::vector<Problem> problems;
   const auto positive = [&](double v, const char* name) {
-    if (!(std::isfinite(v) && v >= 0.0)) problems.push_back({std::string("/options/") + name, "must be a finite number >= 0"});
+    if (!(std::isfinite(v) && v >= 0.0))
+      problems.push_back({std::string("/options/") + name, "must be a finite number >= 0"});
   };
   positive(o.score.likelihood_weight, "likelihood_weight");
   positive(o.score.prior_weight, "prior_weight");
@@ -42,7 +46,8 @@ Expected<void> check_options(const InductionOptions& o) {
   if (o.score.em_iterations > 100) problems.push_back({"/options/em_iterations", "at most 100"});
   if (o.beam_width < 1 || o.beam_width > limits::kMaxBeamWidth)
     problems.push_back({"/options/beam_width", "between 1 and " + std::to_string(limits::kMaxBeamWidth)});
-  if (o.expansions < 1 || o.expansions > 1000) problems.push_back({"/options/expansions", "between 1 and 1000"});
+  if (o.expansions < 1 || o.expansions > 1000)
+    problems.push_back({"/options/expansions", "between 1 and 1000"});
   if (o.max_proposals > limits::kMaxProposals)
     problems.push_back({"/options/max_proposals", "at most " + std::to_string(limits::kMaxProposals)});
   if (o.mcmc_steps > limits::kMaxProposals)
@@ -92,13 +97,16 @@ Expected<InductionResult> induce(const SequenceCorpus& corpus, const InductionOp
     const auto n = terminals.size();
     connectible.assign(n * n, false);
     for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t b = 0; b < n; ++b) connectible[a * n + b] = connectibility->allows(terminals[a], terminals[b]);
+      for (std::size_t b = 0; b < n; ++b)
+        connectible[a * n + b] = connectibility->allows(terminals[a], terminals[b]);
     for (const auto& s : sentences)
       for (std::size_t k = 0; k + 1 < s.terminals.size(); ++k)
-        connectible[static_cast<std::size_t>(s.terminals[k]) * n + static_cast<std::size_t>(s.terminals[k + 1])] = true;
+        connectible[static_cast<std::size_t>(s.terminals[k]) * n +
+                    static_cast<std::size_t>(s.terminals[k + 1])] = true;
   }
 
-  SearchContext context(sentences, max_sentence, options, connectibility ? &connectible : nullptr, control, report);
+  SearchContext context(sentences, max_sentence, options, connectibility ? &connectible : nullptr, control,
+                        report);
   ScoredGrammar best = context.score(initial);
   report.initial_score = best.score.total;
   if (options.search != SearchKind::mcmc) best = beam_search(context, best);

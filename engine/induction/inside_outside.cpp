@@ -8,8 +8,12 @@ namespace mpseq::induction {
 
 namespace {
 
-bool has_bit(const std::vector<std::uint64_t>& bits, std::size_t k) { return (bits[k >> 6] >> (k & 63)) & 1u; }
-void set_bit(std::vector<std::uint64_t>& bits, std::size_t k) { bits[k >> 6] |= std::uint64_t{1} << (k & 63); }
+bool has_bit(const std::vector<std::uint64_t>& bits, std::size_t k) {
+  return (bits[k >> 6] >> (k & 63)) & 1u;
+}
+void set_bit(std::vector<std::uint64_t>& bits, std::size_t k) {
+  bits[k >> 6] |= std::uint64_t{1} << (k & 63);
+}
 
 // Where a symbol's spans of length `length` starting at `start` live in a sentence of n terminals:
 // spans are stored by length, then by start, for the lengths the symbol can derive.
@@ -19,7 +23,9 @@ struct Layout {
   std::size_t n;
 
   std::uint32_t lo(std::uint32_t s) const { return std::max<std::uint32_t>(1, chart.min_length[s]); }
-  std::uint32_t hi(std::uint32_t s) const { return std::min<std::uint32_t>(chart.max_length[s], static_cast<std::uint32_t>(n)); }
+  std::uint32_t hi(std::uint32_t s) const {
+    return std::min<std::uint32_t>(chart.max_length[s], static_cast<std::uint32_t>(n));
+  }
   bool stored(std::uint32_t s, std::size_t length) const {
     return s >= chart.terminal_count && length >= lo(s) && length <= hi(s);
   }
@@ -48,7 +54,8 @@ ChartGrammar compile_chart(const CandidateGrammar& grammar, const std::vector<do
   c.probability = probability;
   c.max_sentence = max_sentence;
   const auto id = [t](Symbol s) {
-    return static_cast<std::uint32_t>(is_nonterminal(s) ? t + nonterminal_index(s) : static_cast<std::size_t>(s));
+    return static_cast<std::uint32_t>(is_nonterminal(s) ? t + nonterminal_index(s)
+                                                        : static_cast<std::size_t>(s));
   };
   const auto cap = static_cast<std::uint32_t>(max_sentence + 1);
 
@@ -137,14 +144,17 @@ ChartGrammar compile_chart(const CandidateGrammar& grammar, const std::vector<do
     }
   }
   std::stable_sort(c.units.begin(), c.units.end(),
-                   [&rank](const ChartGrammar::Unit& x, const ChartGrammar::Unit& y) { return rank[x.parent] < rank[y.parent]; });
+                   [&rank](const ChartGrammar::Unit& x, const ChartGrammar::Unit& y) {
+                     return rank[x.parent] < rank[y.parent];
+                   });
 
   c.binaries_by_length.assign(max_sentence + 1, {});
   for (std::uint32_t b = 0; b < c.binaries.size(); ++b) {
     const auto& node = c.binaries[b];
     const std::uint32_t lo = c.min_length[node.left] + c.min_length[node.right];
     const std::uint32_t hi = std::min(cap, c.max_length[node.left] + c.max_length[node.right]);
-    for (std::uint32_t len = std::max<std::uint32_t>(lo, 2); len <= std::min<std::uint32_t>(hi, static_cast<std::uint32_t>(max_sentence)); ++len)
+    for (std::uint32_t len = std::max<std::uint32_t>(lo, 2);
+         len <= std::min<std::uint32_t>(hi, static_cast<std::uint32_t>(max_sentence)); ++len)
       c.binaries_by_length[len].push_back(b);
   }
   return c;
@@ -177,7 +187,8 @@ ExpectedCounts expected_counts(const ChartGrammar& chart, const std::vector<Weig
       if (s < chart.terminal_count) return len == 1 && static_cast<std::uint32_t>(w[i]) == s ? 1.0L : 0.0L;
       return layout.stored(s, len) ? in[layout.index(s, i, len)] : 0.0L;
     };
-    const auto split_range = [&](const ChartGrammar::Binary& node, std::size_t len, std::size_t& a0, std::size_t& a1) {
+    const auto split_range = [&](const ChartGrammar::Binary& node, std::size_t len, std::size_t& a0,
+                                 std::size_t& a1) {
       const std::size_t min_l = std::max<std::size_t>(1, chart.min_length[node.left]);
       const std::size_t max_l = chart.max_length[node.left];
       const std::size_t min_r = std::max<std::size_t>(1, chart.min_length[node.right]);
@@ -203,12 +214,16 @@ ExpectedCounts expected_counts(const ChartGrammar& chart, const std::vector<Weig
           }
           if (sum != 0.0L)
             in[layout.index(node.parent, i, len)] +=
-                (node.rule >= 0 ? static_cast<Real>(chart.probability[static_cast<std::size_t>(node.rule)]) : 1.0L) * sum;
+                (node.rule >= 0 ? static_cast<Real>(chart.probability[static_cast<std::size_t>(node.rule)])
+                                : 1.0L) *
+                sum;
         }
         for (const auto& u : chart.units) {
           if (!layout.stored(u.parent, len)) continue;
           const Real c = inside(u.child, i, len);
-          if (c != 0.0L) in[layout.index(u.parent, i, len)] += static_cast<Real>(chart.probability[static_cast<std::size_t>(u.rule)]) * c;
+          if (c != 0.0L)
+            in[layout.index(u.parent, i, len)] +=
+                static_cast<Real>(chart.probability[static_cast<std::size_t>(u.rule)]) * c;
         }
       }
     const Real p = inside(start, 0, n);
@@ -242,8 +257,9 @@ ExpectedCounts expected_counts(const ChartGrammar& chart, const std::vector<Weig
           const std::size_t at = layout.index(node.parent, i, len);
           const Real o = ou[at];
           if (o == 0.0L || in[at] == 0.0L) continue;
-          const Real q =
-              node.rule >= 0 ? static_cast<Real>(chart.probability[static_cast<std::size_t>(node.rule)]) : 1.0L;
+          const Real q = node.rule >= 0
+                             ? static_cast<Real>(chart.probability[static_cast<std::size_t>(node.rule)])
+                             : 1.0L;
           std::size_t a0, a1;
           split_range(node, len, a0, a1);
           Real used = 0.0L;
@@ -256,7 +272,8 @@ ExpectedCounts expected_counts(const ChartGrammar& chart, const std::vector<Weig
             if (layout.stored(node.right, len - a)) ou[layout.index(node.right, i + a, len - a)] += o * q * l;
             used += l * r;
           }
-          if (node.rule >= 0) out.rule[static_cast<std::size_t>(node.rule)] += static_cast<double>(o * q * used * scale);
+          if (node.rule >= 0)
+            out.rule[static_cast<std::size_t>(node.rule)] += static_cast<double>(o * q * used * scale);
         }
       }
   }

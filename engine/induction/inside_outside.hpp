@@ -36,10 +36,10 @@ struct ChartGrammar {
   };
   std::size_t terminal_count = 0;
   std::size_t nonterminal_count = 0;
-  std::size_t symbol_count = 0;          // terminals, nonterminals, then prefix symbols
-  std::vector<double> probability;       // per flat rule
+  std::size_t symbol_count = 0;     // terminals, nonterminals, then prefix symbols
+  std::vector<double> probability;  // per flat rule
   std::vector<Binary> binaries;
-  std::vector<Unit> units;               // children before parents
+  std::vector<Unit> units;                            // children before parents
   std::vector<std::uint32_t> min_length, max_length;  // yield-length bounds per symbol
   std::vector<std::vector<std::uint64_t>> first;      // terminals a symbol can begin with (bitset)
   std::size_t max_sentence = 0;
@@ -61,10 +61,10 @@ struct ChartScratch {
 };
 
 struct ExpectedCounts {
-  std::vector<double> rule;        // per flat rule, weighted by the sentences' weights
-  double log_likelihood = 0.0;     // Σ weight · log P(sentence)
-  std::size_t unparsed = 0;        // sentences of probability 0 (then log_likelihood is -inf)
-  std::uint64_t work = 0;          // binary-node evaluations, for budgets and benchmarks
+  std::vector<double> rule;     // per flat rule, weighted by the sentences' weights
+  double log_likelihood = 0.0;  // Σ weight · log P(sentence)
+  std::size_t unparsed = 0;     // sentences of probability 0 (then log_likelihood is -inf)
+  std::uint64_t work = 0;       // binary-node evaluations, for budgets and benchmarks
 };
 
 // The E step over all sentences. With want_counts false only the inside pass runs.

@@ -35,8 +35,10 @@ void inline_helpers(Readable& g) {
         for (auto& [rhs, p] : alternatives) {
           std::vector<Symbol> out;
           for (Symbol s : rhs) {
-            if (s == nonterminal_symbol(a)) out.insert(out.end(), body.begin(), body.end());
-            else out.push_back(s);
+            if (s == nonterminal_symbol(a))
+              out.insert(out.end(), body.begin(), body.end());
+            else
+              out.push_back(s);
           }
           rhs = std::move(out);
         }
@@ -54,7 +56,8 @@ std::string common_prefix_name(const std::vector<std::string>& names) {
     while (k < prefix.size() && k < n.size() && prefix[k] == n[k]) ++k;
     prefix.resize(k);
   }
-  while (!prefix.empty() && (prefix.back() == '_' || prefix.back() == '-' || prefix.back() == '.')) prefix.pop_back();
+  while (!prefix.empty() && (prefix.back() == '_' || prefix.back() == '-' || prefix.back() == '.'))
+    prefix.pop_back();
   if (prefix.size() < 2) return "";
   for (auto& ch : prefix) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   return prefix;
@@ -88,8 +91,10 @@ grammar::GrammarSpec to_grammar_spec(const ScoredGrammar& scored, const std::vec
     const auto a = order[k];
     std::vector<std::string> alternatives;
     for (const auto& [rhs, p] : readable.rules[a])
-      if (rhs.size() == 1 && !is_nonterminal(rhs[0])) alternatives.push_back(terminals[static_cast<std::size_t>(rhs[0])]);
-    std::string base = alternatives.size() == readable.rules[a].size() ? common_prefix_name(alternatives) : "";
+      if (rhs.size() == 1 && !is_nonterminal(rhs[0]))
+        alternatives.push_back(terminals[static_cast<std::size_t>(rhs[0])]);
+    std::string base =
+        alternatives.size() == readable.rules[a].size() ? common_prefix_name(alternatives) : "";
     std::string chosen = base;
     for (int suffix = 2; chosen.empty() || taken.count(chosen); ++suffix)
       chosen = base.empty() ? "N" + std::to_string(++counter) : base + "_" + std::to_string(suffix);
@@ -108,7 +113,8 @@ grammar::GrammarSpec to_grammar_spec(const ScoredGrammar& scored, const std::vec
       grammar::RuleSpec rule;
       rule.lhs = names[a];
       for (Symbol s : readable.rules[a][k].first)
-        rule.rhs.push_back(is_nonterminal(s) ? names[nonterminal_index(s)] : terminals[static_cast<std::size_t>(s)]);
+        rule.rhs.push_back(is_nonterminal(s) ? names[nonterminal_index(s)]
+                                             : terminals[static_cast<std::size_t>(s)]);
       rule.p = written[k];
       spec.rules.push_back(std::move(rule));
     }

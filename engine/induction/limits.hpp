@@ -8,13 +8,13 @@
 
 namespace mpseq::induction::limits {
 
-inline constexpr std::size_t kMaxSequences = 100'000;          // demonstrations (lines or entries)
-inline constexpr std::size_t kMaxSequenceSymbols = 200;        // terminals in one demonstration
-inline constexpr std::size_t kMaxTotalSymbols = 1'000'000;     // terminals in all demonstrations
-inline constexpr std::size_t kMaxDistinctSequences = 1'000;    // distinct demonstrations
-inline constexpr std::size_t kMaxTerminals = 256;              // distinct terminals
-inline constexpr std::uint64_t kMaxCount = 1'000'000'000;      // the count of one demonstration
-inline constexpr std::size_t kMaxProposals = 1'000'000;        // the largest max_proposals accepted
+inline constexpr std::size_t kMaxSequences = 100'000;        // demonstrations (lines or entries)
+inline constexpr std::size_t kMaxSequenceSymbols = 200;      // terminals in one demonstration
+inline constexpr std::size_t kMaxTotalSymbols = 1'000'000;   // terminals in all demonstrations
+inline constexpr std::size_t kMaxDistinctSequences = 1'000;  // distinct demonstrations
+inline constexpr std::size_t kMaxTerminals = 256;            // distinct terminals
+inline constexpr std::uint64_t kMaxCount = 1'000'000'000;    // the count of one demonstration
+inline constexpr std::size_t kMaxProposals = 1'000'000;      // the largest max_proposals accepted
 inline constexpr std::size_t kMaxBeamWidth = 64;
 
 }  // namespace mpseq::induction::limits

@@ -17,7 +17,8 @@ constexpr Move kInverse[kMoves] = {kInline, kChunk, kSplit, kMerge};
 // How many candidates each move has in a grammar (merge: unordered pairs of nonterminals).
 std::array<std::size_t, kMoves> candidate_counts(const CandidateGrammar& g, std::size_t max_chunk) {
   const auto n = g.nonterminal_count();
-  return {chunk_candidates(g, max_chunk).size(), inline_candidates(g).size(), n * (n - 1) / 2, split_candidates(g).size()};
+  return {chunk_candidates(g, max_chunk).size(), inline_candidates(g).size(), n * (n - 1) / 2,
+          split_candidates(g).size()};
 }
 
 // log P(move | grammar): the mixture renormalised over the moves that have candidates.
@@ -46,7 +47,8 @@ Move draw_move(const std::array<std::size_t, kMoves>& counts, Random& random) {
 // log of the number of ways a split divides u uses into two non-empty groups (2^u − 2).
 double log_partitions(std::size_t u) {
   if (u < 2) return 0.0;
-  return static_cast<double>(u) * std::log(2.0) + std::log1p(-std::ldexp(1.0, 1 - static_cast<int>(std::min<std::size_t>(u, 60))));
+  return static_cast<double>(u) * std::log(2.0) +
+         std::log1p(-std::ldexp(1.0, 1 - static_cast<int>(std::min<std::size_t>(u, 60))));
 }
 
 }  // namespace
@@ -56,12 +58,14 @@ ScoredGrammar mcmc_search(SearchContext& context, const ScoredGrammar& start) {
   Random random = Random::stream(options.seed, 0x4d434d43);  // "MCMC"
   ScoredGrammar current = start, best = start;
   std::size_t stale = 0;
-  for (std::size_t step = 0; step < options.mcmc_steps && stale < options.mcmc_patience && !context.exhausted(); ++step) {
+  for (std::size_t step = 0;
+       step < options.mcmc_steps && stale < options.mcmc_patience && !context.exhausted(); ++step) {
     ++context.report().mcmc_steps;
     ++stale;
     const auto& g = current.grammar;
     const auto counts = candidate_counts(g, options.max_chunk_length);
-    if (std::all_of(counts.begin(), counts.end(), [](std::size_t c) { return c == 0; })) break;  // nowhere to go
+    if (std::all_of(counts.begin(), counts.end(), [](std::size_t c) { return c == 0; }))
+      break;  // nowhere to go
     const Move move = draw_move(counts, random);
     double log_forth = log_move_probability(counts, move) - std::log(static_cast<double>(counts[move]));
     CandidateGrammar proposed;
@@ -103,7 +107,8 @@ ScoredGrammar mcmc_search(SearchContext& context, const ScoredGrammar& start) {
         proposed = split(g, x, selected);
         break;
       }
-      default: break;
+      default:
+        break;
     }
     if (!context.admissible(proposed)) continue;
     auto scored = context.score(std::move(proposed));

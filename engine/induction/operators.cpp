@@ -102,7 +102,8 @@ CandidateGrammar chunk(const CandidateGrammar& grammar, const std::vector<Symbol
   const Symbol with = nonterminal_symbol(c);
   double count = 0.0;
   for (auto& alternatives : g.rules)
-    for (auto& rule : alternatives) count += rule.count * static_cast<double>(replace_occurrences(rule.rhs, symbols, with));
+    for (auto& rule : alternatives)
+      count += rule.count * static_cast<double>(replace_occurrences(rule.rhs, symbols, with));
   g.rules.push_back({CandidateRule{symbols, count}});
   canonicalize(g);
   return g;
@@ -117,8 +118,10 @@ CandidateGrammar inline_nonterminal(const CandidateGrammar& grammar, std::size_t
     for (auto& rule : g.rules[a]) {
       std::vector<Symbol> out;
       for (Symbol s : rule.rhs) {
-        if (s == target) out.insert(out.end(), body.begin(), body.end());
-        else out.push_back(s);
+        if (s == target)
+          out.insert(out.end(), body.begin(), body.end());
+        else
+          out.push_back(s);
       }
       rule.rhs = std::move(out);
     }
@@ -141,7 +144,8 @@ CandidateGrammar merge(const CandidateGrammar& grammar, std::size_t a, std::size
   return g;
 }
 
-CandidateGrammar split(const CandidateGrammar& grammar, std::size_t nonterminal, const std::vector<bool>& selected) {
+CandidateGrammar split(const CandidateGrammar& grammar, std::size_t nonterminal,
+                       const std::vector<bool>& selected) {
   CandidateGrammar g = grammar;
   const std::size_t copy = g.rules.size();
   const Symbol from = nonterminal_symbol(nonterminal), to = nonterminal_symbol(copy);

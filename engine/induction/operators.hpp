@@ -44,6 +44,7 @@ CandidateGrammar inline_nonterminal(const CandidateGrammar& grammar, std::size_t
 CandidateGrammar merge(const CandidateGrammar& grammar, std::size_t a, std::size_t b);
 // selected[k] says whether the k-th use of `nonterminal` (in rule order, left to right) goes to the
 // copy; at least one use must stay and one go.
-CandidateGrammar split(const CandidateGrammar& grammar, std::size_t nonterminal, const std::vector<bool>& selected);
+CandidateGrammar split(const CandidateGrammar& grammar, std::size_t nonterminal,
+                       const std::vector<bool>& selected);
 
 }  // namespace mpseq::induction

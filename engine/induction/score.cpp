@@ -6,7 +6,9 @@ namespace mpseq::induction {
 
 namespace {
 
-double log_poisson(double k, double lambda) { return k * std::log(lambda) - lambda - std::lgamma(k + 1.0); }
+double log_poisson(double k, double lambda) {
+  return k * std::log(lambda) - lambda - std::lgamma(k + 1.0);
+}
 
 double log_dirichlet(const CandidateGrammar& grammar, const std::vector<double>& probability, double alpha) {
   const auto offsets = rule_offsets(grammar);
@@ -16,7 +18,8 @@ double log_dirichlet(const CandidateGrammar& grammar, const std::vector<double>&
     if (k < 2) continue;
     sum += std::lgamma(k * alpha) - k * std::lgamma(alpha);
     if (alpha != 1.0)
-      for (std::size_t r = offsets[a]; r < offsets[a + 1]; ++r) sum += (alpha - 1.0) * std::log(std::max(probability[r], 1e-300));
+      for (std::size_t r = offsets[a]; r < offsets[a + 1]; ++r)
+        sum += (alpha - 1.0) * std::log(std::max(probability[r], 1e-300));
   }
   return sum;
 }
@@ -42,7 +45,8 @@ std::vector<double> probabilities_from_counts(const CandidateGrammar& grammar, d
     double total = 0.0;
     for (const auto& rule : alternatives) total += rule.count + extra;
     for (const auto& rule : alternatives)
-      p.push_back(total > 0.0 ? (rule.count + extra) / total : 1.0 / static_cast<double>(alternatives.size()));
+      p.push_back(total > 0.0 ? (rule.count + extra) / total
+                              : 1.0 / static_cast<double>(alternatives.size()));
   }
   return p;
 }
@@ -78,7 +82,8 @@ ScoredGrammar score_with_em(CandidateGrammar grammar, const std::vector<Weighted
     for (auto& alternatives : grammar.rules) {
       for (auto& rule : alternatives) rule.count = counts.rule[r++];
       const auto before = alternatives.size();
-      std::erase_if(alternatives, [&](const CandidateRule& rule) { return rule.count < options.prune_below; });
+      std::erase_if(alternatives,
+                    [&](const CandidateRule& rule) { return rule.count < options.prune_below; });
       pruned = pruned || alternatives.size() != before;
     }
     if (pruned) canonicalize(grammar);

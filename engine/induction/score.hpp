@@ -31,7 +31,7 @@ struct ScoreOptions {
   double dirichlet_alpha = 1.0;    // α
   double poisson_mean = 3.0;       // λ, the expected right-hand side length
   std::size_t em_iterations = 3;
-  double prune_below = 1e-9;       // rules whose expected count falls below this are removed
+  double prune_below = 1e-9;  // rules whose expected count falls below this are removed
 };
 
 struct Score {
@@ -42,8 +42,8 @@ struct Score {
 };
 
 struct ScoredGrammar {
-  CandidateGrammar grammar;           // counts refreshed by EM, unused rules pruned
-  std::vector<double> probability;    // per flat rule (rule_offsets order)
+  CandidateGrammar grammar;         // counts refreshed by EM, unused rules pruned
+  std::vector<double> probability;  // per flat rule (rule_offsets order)
   Score score;
 };
 

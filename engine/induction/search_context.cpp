@@ -25,7 +25,8 @@ bool SearchContext::admissible(const CandidateGrammar& grammar) {
 }
 
 ScoredGrammar SearchContext::score(CandidateGrammar grammar) {
-  auto scored = score_with_em(std::move(grammar), sentences_, max_sentence_, options_.score, scratch_, &report_.chart_work);
+  auto scored = score_with_em(std::move(grammar), sentences_, max_sentence_, options_.score, scratch_,
+                              &report_.chart_work);
   ++report_.proposals;
   if (control_.proposals) control_.proposals->store(report_.proposals);
   offer_best(scored.score.total);
@@ -39,13 +40,18 @@ void SearchContext::offer_best(double score) {
   }
 }
 
-bool SearchContext::cancelled() const { return control_.cancel && control_.cancel->load(); }
+bool SearchContext::cancelled() const {
+  return control_.cancel && control_.cancel->load();
+}
 
 bool SearchContext::exhausted() {
   if (!stopped_.empty()) return true;
-  if (cancelled()) stopped_ = "cancelled";
-  else if (report_.proposals >= options_.max_proposals) stopped_ = "max_proposals";
-  else if (control_.deadline && std::chrono::steady_clock::now() > *control_.deadline) stopped_ = "deadline";
+  if (cancelled())
+    stopped_ = "cancelled";
+  else if (report_.proposals >= options_.max_proposals)
+    stopped_ = "max_proposals";
+  else if (control_.deadline && std::chrono::steady_clock::now() > *control_.deadline)
+    stopped_ = "deadline";
   return !stopped_.empty();
 }
 

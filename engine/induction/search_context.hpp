@@ -14,8 +14,8 @@ namespace mpseq::induction {
 class SearchContext {
  public:
   SearchContext(const std::vector<WeightedSentence>& sentences, std::size_t max_sentence,
-                const InductionOptions& options, const std::vector<bool>* connectible, const InductionControl& control,
-                InductionReport& report);
+                const InductionOptions& options, const std::vector<bool>* connectible,
+                const InductionControl& control, InductionReport& report);
 
   // No unit cycle, and with a connectibility table no unconnectible pair next to each other.
   bool admissible(const CandidateGrammar& grammar);

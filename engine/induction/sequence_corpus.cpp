@@ -13,7 +13,8 @@ namespace mpseq::induction {
 namespace {
 
 void add(std::vector<Problem>& problems, std::string where, std::string message) {
-  if (problems.size() < grammar::limits::kMaxProblems) problems.push_back({std::move(where), std::move(message)});
+  if (problems.size() < grammar::limits::kMaxProblems)
+    problems.push_back({std::move(where), std::move(message)});
 }
 
 Error problems_error(std::vector<Problem> problems) {
@@ -41,11 +42,12 @@ Expected<void> check_corpus(const SequenceCorpus& corpus) {
   for (const auto& s : corpus.sequences) {
     if (s.terminals.empty()) add(problems, s.where, "an empty demonstration: give at least one terminal");
     if (s.terminals.size() > limits::kMaxSequenceSymbols)
-      return Error{ErrorCode::limit_exceeded,
-                   (s.where.empty() ? "" : s.where + ": ") + std::string("a demonstration of ") +
-                       std::to_string(s.terminals.size()) + " terminals; at most " +
-                       std::to_string(limits::kMaxSequenceSymbols) + " are learned from",
-                   {Problem{s.where, "at most " + std::to_string(limits::kMaxSequenceSymbols) + " terminals"}}};
+      return Error{
+          ErrorCode::limit_exceeded,
+          (s.where.empty() ? "" : s.where + ": ") + std::string("a demonstration of ") +
+              std::to_string(s.terminals.size()) + " terminals; at most " +
+              std::to_string(limits::kMaxSequenceSymbols) + " are learned from",
+          {Problem{s.where, "at most " + std::to_string(limits::kMaxSequenceSymbols) + " terminals"}}};
     if (s.count < 1 || s.count > limits::kMaxCount)
       add(problems, s.where, "count must be between 1 and " + std::to_string(limits::kMaxCount));
     total += s.terminals.size();
@@ -58,16 +60,19 @@ Expected<void> check_corpus(const SequenceCorpus& corpus) {
     distinct.insert(s.terminals);
   }
   if (total > limits::kMaxTotalSymbols)
-    return Error{ErrorCode::limit_exceeded, "more than " + std::to_string(limits::kMaxTotalSymbols) + " terminals in all",
+    return Error{ErrorCode::limit_exceeded,
+                 "more than " + std::to_string(limits::kMaxTotalSymbols) + " terminals in all",
                  {Problem{"", "at most " + std::to_string(limits::kMaxTotalSymbols) + " terminals in all"}}};
   if (distinct.size() > limits::kMaxDistinctSequences)
     return Error{ErrorCode::limit_exceeded,
                  std::to_string(distinct.size()) + " distinct demonstrations; at most " +
                      std::to_string(limits::kMaxDistinctSequences),
-                 {Problem{"", "at most " + std::to_string(limits::kMaxDistinctSequences) + " distinct demonstrations"}}};
+                 {Problem{"", "at most " + std::to_string(limits::kMaxDistinctSequences) +
+                                  " distinct demonstrations"}}};
   if (terminals.size() > limits::kMaxTerminals)
     return Error{ErrorCode::limit_exceeded,
-                 std::to_string(terminals.size()) + " distinct terminals; at most " + std::to_string(limits::kMaxTerminals),
+                 std::to_string(terminals.size()) + " distinct terminals; at most " +
+                     std::to_string(limits::kMaxTerminals),
                  {Problem{"", "at most " + std::to_string(limits::kMaxTerminals) + " distinct terminals"}}};
   if (!problems.empty()) return problems_error(std::move(problems));
   return {};
@@ -101,8 +106,8 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
       return Error{ErrorCode::limit_exceeded,
                    std::to_string(line.number) + ": more than " + std::to_string(limits::kMaxSequences) +
                        " demonstrations",
-                   {Problem{std::to_string(line.number), "at most " + std::to_string(limits::kMaxSequences) +
-                                                             " demonstrations"}}};
+                   {Problem{std::to_string(line.number),
+                            "at most " + std::to_string(limits::kMaxSequences) + " demonstrations"}}};
     DemonstratedSequence sequence;
     sequence.where = std::to_string(line.number);
     std::size_t at = first;
@@ -110,7 +115,8 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
       const auto end = std::min(content.find_first_of(" \t", at), content.size());
       std::string_view word = content.substr(at, end - at);
       if (auto defect = grammar::name_defect(word); !defect.empty())
-        add(problems, grammar::location(line, at), "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
+        add(problems, grammar::location(line, at),
+            "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
       else if (sequence.terminals.size() < limits::kMaxSequenceSymbols + 1)
         sequence.terminals.emplace_back(word);
       at = content.find_first_not_of(" \t", end);

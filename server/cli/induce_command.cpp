@@ -41,10 +41,14 @@ int run_induce(const InduceArgs& args) {
   if (!args.name.empty()) request.options.name = args.name;
   if (args.max_proposals) request.options.max_proposals = *args.max_proposals;
   if (!args.search.empty()) {
-    if (args.search == "beam") request.options.search = induction::SearchKind::beam;
-    else if (args.search == "mcmc") request.options.search = induction::SearchKind::mcmc;
-    else if (args.search == "beam_then_mcmc") request.options.search = induction::SearchKind::beam_then_mcmc;
-    else return emit_error(Error::at("--search", "must be beam, mcmc or beam_then_mcmc"));
+    if (args.search == "beam")
+      request.options.search = induction::SearchKind::beam;
+    else if (args.search == "mcmc")
+      request.options.search = induction::SearchKind::mcmc;
+    else if (args.search == "beam_then_mcmc")
+      request.options.search = induction::SearchKind::beam_then_mcmc;
+    else
+      return emit_error(Error::at("--search", "must be beam, mcmc or beam_then_mcmc"));
   }
   if (!args.library.empty()) {
     auto text = read_input_file(args.library);
@@ -57,8 +61,9 @@ int run_induce(const InduceArgs& args) {
   }
   if (!(args.time_limit > 0.0 && args.time_limit <= 86400.0))
     return emit_error(Error::at("--time-limit", "must be between 0 and 86400 seconds"));
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(args.time_limit));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(args.time_limit));
   const auto response = api::handle_induce(request, api::Context{}, nullptr, deadline, "");
   if (args.format != "text" || response.status >= 300) return emit(response);
   std::cout << nlohmann::json::parse(response.body)["text"].get<std::string>();
@@ -70,9 +75,10 @@ int run_induce(const InduceArgs& args) {
 void add_induce(CLI::App& app, int& status) {
   auto args = std::make_shared<InduceArgs>();
   auto* cmd = app.add_subcommand("induce", "learn a grammar from demonstrated sequences (docs/induction.md)");
-  cmd->add_option("--sequences", args->sequences,
-                  "demonstrations: one per line, terminals separated by spaces (# comments, @terminal lines), "
-                  "or JSON {\"sequences\": [[...], ...]}")
+  cmd->add_option(
+         "--sequences", args->sequences,
+         "demonstrations: one per line, terminals separated by spaces (# comments, @terminal lines), "
+         "or JSON {\"sequences\": [[...], ...]}")
       ->required();
   cmd->add_option("--library", args->library,
                   "primitive library JSON: only grammars whose neighbouring primitives connect are learned");

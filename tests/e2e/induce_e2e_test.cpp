@@ -51,7 +51,8 @@ class InduceTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     data_dir_ = new std::string(make_temp_dir("mpseq-induce-e2e"));
-    server_ = new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
+    server_ =
+        new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
     ASSERT_TRUE(server_->wait_ready()) << server_->log();
   }
   static void TearDownTestSuite() {
@@ -71,7 +72,9 @@ class InduceTest : public ::testing::Test {
 ServerProcess* InduceTest::server_ = nullptr;
 std::string* InduceTest::data_dir_ = nullptr;
 
-json body_of(const httplib::Result& r) { return json::parse(r->body, nullptr, false); }
+json body_of(const httplib::Result& r) {
+  return json::parse(r->body, nullptr, false);
+}
 
 json poll(httplib::Client& c, const std::string& url, std::vector<json>* seen = nullptr) {
   json result;
@@ -167,9 +170,10 @@ TEST_F(InduceTest, ALongJobCanBeWatchedAndCancelled) {
     for (int i = 0; i < 4 + k % 9; ++i) s.push_back("p" + std::to_string((k * 7 + i * 3) % 13));
     sequences.push_back(s);
   }
-  json request = {{"sequences", sequences},
-                  {"wait", false},
-                  {"options", {{"mcmc_steps", 1000000}, {"mcmc_patience", 1000000}, {"max_proposals", 1000000}}}};
+  json request = {
+      {"sequences", sequences},
+      {"wait", false},
+      {"options", {{"mcmc_steps", 1000000}, {"mcmc_patience", 1000000}, {"max_proposals", 1000000}}}};
   auto job = c.Post("/v1/grammars/induce", request.dump(), "application/json");
   ASSERT_TRUE(job);
   ASSERT_EQ(job->status, 202) << job->body;

@@ -45,12 +45,14 @@ bool produces_unconnectible(const grammar::Grammar& g, const Connectibility& tab
 
 TEST(Connectibility, TheTableIsTheTransitionReachability) {
   const auto library = stones_library();
-  const std::vector<std::string> terminals = {"pick_a", "place_a", "pick_b", "place_b", "pick_c", "place_c", "place_x"};
+  const std::vector<std::string> terminals = {"pick_a", "place_a", "pick_b", "place_b",
+                                              "pick_c", "place_c", "place_x"};
   auto table = connectibility(library, terminals, {});
   ASSERT_TRUE(table) << table.error().message;
   for (const char* s : {"a", "b", "c"}) {
     EXPECT_TRUE(table->allows(std::string("pick_") + s, std::string("place_") + s));
-    for (const char* t : {"a", "b", "c"}) EXPECT_TRUE(table->allows(std::string("place_") + s, std::string("pick_") + t));
+    for (const char* t : {"a", "b", "c"})
+      EXPECT_TRUE(table->allows(std::string("place_") + s, std::string("pick_") + t));
   }
   EXPECT_FALSE(table->allows("pick_a", "place_b"));
   EXPECT_FALSE(table->allows("pick_c", "place_a"));
@@ -65,13 +67,15 @@ TEST(Connectibility, ATerminalWhosePrimitiveIsMissingIsNamed) {
   declared["grab"] = {"pick_z", {}};
   auto table = connectibility(library, {"pick_a", "grab"}, declared);
   ASSERT_FALSE(table);
-  EXPECT_NE(table.error().message.find("'grab' runs primitive 'pick_z'"), std::string::npos) << table.error().message;
+  EXPECT_NE(table.error().message.find("'grab' runs primitive 'pick_z'"), std::string::npos)
+      << table.error().message;
 }
 
 TEST(Connectibility, WithTheLibraryNoLearnedGrammarProducesAnUnconnectiblePair) {
   const auto library = stones_library();
   const auto corpus = demonstrations();
-  const std::vector<std::string> terminals = {"pick_a", "place_a", "pick_b", "place_b", "pick_c", "place_c", "place_x"};
+  const std::vector<std::string> terminals = {"pick_a", "place_a", "pick_b", "place_b",
+                                              "pick_c", "place_c", "place_x"};
   const auto table = connectibility(library, terminals, {});
   ASSERT_TRUE(table);
 
@@ -90,7 +94,8 @@ TEST(Connectibility, WithTheLibraryNoLearnedGrammarProducesAnUnconnectiblePair) 
       const auto restricted = learn(corpus, options, &*table);
       const auto g = build(restricted.grammar);
       ASSERT_TRUE(g);
-      EXPECT_FALSE(produces_unconnectible(*g, *table)) << to_string(kind) << " seed " << seed << "\n" << text(restricted.grammar);
+      EXPECT_FALSE(produces_unconnectible(*g, *table)) << to_string(kind) << " seed " << seed << "\n"
+                                                       << text(restricted.grammar);
       for (const auto& s : corpus.sequences) EXPECT_TRUE(accepts(*g, s.terminals));
       // What generalising may still do: the sweep after any pick stays learned.
       EXPECT_TRUE(accepts(*g, words("pick_b place_x")));

@@ -25,7 +25,8 @@ TEST(Corpus, TheTextFormSkipsCommentsAndBlankLinesAndKeepsTerminalDeclarations) 
 }
 
 TEST(Corpus, TextProblemsNameTheirLine) {
-  const auto expect_problem = [](const std::string& text, const std::string& where, const std::string& words) {
+  const auto expect_problem = [](const std::string& text, const std::string& where,
+                                 const std::string& words) {
     auto corpus = parse_sequences_text(text);
     ASSERT_FALSE(corpus) << text;
     ASSERT_FALSE(corpus.error().problems.empty());
@@ -66,9 +67,12 @@ TEST(Corpus, TheJsonFormNamesEveryProblemByPointer) {
     return out;
   };
   EXPECT_EQ(pointers(R"({"sequences": []})"), std::vector<std::string>{""});
-  EXPECT_EQ(pointers(R"({"sequences": [["a"], [], ["b", 3]]})"), (std::vector<std::string>{"/sequences/1", "/sequences/2/1"}));
-  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "count": 0}]})"), std::vector<std::string>{"/sequences/0/count"});
-  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "times": 2}]})"), std::vector<std::string>{"/sequences/0/times"});
+  EXPECT_EQ(pointers(R"({"sequences": [["a"], [], ["b", 3]]})"),
+            (std::vector<std::string>{"/sequences/1", "/sequences/2/1"}));
+  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "count": 0}]})"),
+            std::vector<std::string>{"/sequences/0/count"});
+  EXPECT_EQ(pointers(R"({"sequences": [{"sequence": ["a"], "times": 2}]})"),
+            std::vector<std::string>{"/sequences/0/times"});
   EXPECT_EQ(pointers(R"({"sequences": [["a b"]]})"), std::vector<std::string>{"/sequences/0/0"});
   EXPECT_EQ(pointers(R"({"sequences": [["a"]], "terminals": {"a": {"keywords": "x"}}})"),
             std::vector<std::string>{"/terminals/a/keywords"});
@@ -87,7 +91,8 @@ TEST(Corpus, RequestOptionsAreCheckedWithTheirPointers) {
   EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "seed": -1})"), "/seed");
   EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "library": "nowhere"})"), "/library");
   EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "name": "two words"})"), "/name");
-  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"max_proposals": 5, "search": "beam"}})"), "accepted");
+  EXPECT_EQ(problem_at(R"({"sequences": [["a"]], "options": {"max_proposals": 5, "search": "beam"}})"),
+            "accepted");
 }
 
 TEST(Corpus, TheLargestAcceptedInputsEndInABoundedRun) {

@@ -28,7 +28,8 @@ inline Sentence words(const std::string& line) {
 
 inline SequenceCorpus corpus_of(const std::vector<std::string>& lines, std::uint64_t count = 1) {
   SequenceCorpus c;
-  for (std::size_t k = 0; k < lines.size(); ++k) c.sequences.push_back({words(lines[k]), count, std::to_string(k + 1)});
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    c.sequences.push_back({words(lines[k]), count, std::to_string(k + 1)});
   return c;
 }
 
@@ -59,7 +60,8 @@ inline std::vector<Sentence> sample_sentences(const grammar::Grammar& g, std::si
 
 inline SequenceCorpus corpus_of(const std::vector<Sentence>& sentences) {
   SequenceCorpus c;
-  for (std::size_t k = 0; k < sentences.size(); ++k) c.sequences.push_back({sentences[k], 1, std::to_string(k + 1)});
+  for (std::size_t k = 0; k < sentences.size(); ++k)
+    c.sequences.push_back({sentences[k], 1, std::to_string(k + 1)});
   return c;
 }
 
@@ -71,10 +73,13 @@ inline double probability(const grammar::Grammar& g, const Sentence& s) {
   return parsed ? parsed->probability : 0.0;
 }
 
-inline bool accepts(const grammar::Grammar& g, const Sentence& s) { return probability(g, s) > 0.0; }
+inline bool accepts(const grammar::Grammar& g, const Sentence& s) {
+  return probability(g, s) > 0.0;
+}
 
 // Share of `n` sentences sampled from `learned` that `truth` accepts.
-inline double precision(const grammar::Grammar& learned, const grammar::Grammar& truth, std::size_t n = 2000) {
+inline double precision(const grammar::Grammar& learned, const grammar::Grammar& truth,
+                        std::size_t n = 2000) {
   const auto samples = sample_sentences(learned, n, 777);
   std::size_t ok = 0;
   for (const auto& s : samples) ok += accepts(truth, s);
@@ -95,10 +100,13 @@ inline InductionResult learn(const SequenceCorpus& corpus, const InductionOption
   return result ? std::move(*result) : InductionResult{};
 }
 
-inline std::string text(const grammar::GrammarSpec& spec) { return api::grammar_to_text(spec); }
+inline std::string text(const grammar::GrammarSpec& spec) {
+  return api::grammar_to_text(spec);
+}
 
 // The candidate grammar as a GrammarSpec with exactly the given probabilities (N0 is the start).
-inline grammar::GrammarSpec exact_spec(const CandidateGrammar& g, const std::vector<double>& p, const std::vector<std::string>& terminals) {
+inline grammar::GrammarSpec exact_spec(const CandidateGrammar& g, const std::vector<double>& p,
+                                       const std::vector<std::string>& terminals) {
   grammar::GrammarSpec spec;
   spec.name = "chart";
   spec.start = {"N0"};
@@ -108,7 +116,8 @@ inline grammar::GrammarSpec exact_spec(const CandidateGrammar& g, const std::vec
       grammar::RuleSpec out;
       out.lhs = "N" + std::to_string(a);
       for (Symbol s : rule.rhs)
-        out.rhs.push_back(is_nonterminal(s) ? "N" + std::to_string(nonterminal_index(s)) : terminals[static_cast<std::size_t>(s)]);
+        out.rhs.push_back(is_nonterminal(s) ? "N" + std::to_string(nonterminal_index(s))
+                                            : terminals[static_cast<std::size_t>(s)]);
       out.p = p[r++];
       spec.rules.push_back(out);
     }

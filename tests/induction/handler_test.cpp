@@ -16,9 +16,12 @@ api::Response run(const std::string& body) {
 
 TEST(InductionHandler, TheAnswerValidatesAgainstItsSchemaForEverySearch) {
   for (const char* search : {"beam", "mcmc", "beam_then_mcmc"}) {
-    const auto body = std::string(R"({"sequences": [["a", "b", "c"], ["a", "b", "b", "c"], {"sequence": ["a", "c"], "count": 4}],
+    const auto body =
+        std::string(
+            R"({"sequences": [["a", "b", "c"], ["a", "b", "b", "c"], {"sequence": ["a", "c"], "count": 4}],
                                       "terminals": {"a": {"keywords": ["stone"]}}, "seed": 5,
-                                      "options": {"search": ")") + search + R"("}})";
+                                      "options": {"search": ")") +
+        search + R"("}})";
     ASSERT_TRUE(api::validate_against_schema("induction_request.json", nlohmann::json::parse(body)));
     const auto response = run(body);
     ASSERT_EQ(response.status, 200) << response.body;
@@ -41,8 +44,9 @@ TEST(InductionHandler, TheAnswerValidatesAgainstItsSchemaForEverySearch) {
 }
 
 TEST(InductionHandler, TheSchemaRefusesWhatTheReaderRefuses) {
-  for (const char* body : {R"({"sequences": [[]]})", R"({"sequences": [["a"]], "options": {"beam_width": 0}})",
-                           R"({"sequences": [["a"]], "extra": 1})", R"({"sequences": [{"sequence": ["a"], "count": 0}]})"}) {
+  for (const char* body :
+       {R"({"sequences": [[]]})", R"({"sequences": [["a"]], "options": {"beam_width": 0}})",
+        R"({"sequences": [["a"]], "extra": 1})", R"({"sequences": [{"sequence": ["a"], "count": 0}]})"}) {
     EXPECT_FALSE(api::validate_against_schema("induction_request.json", nlohmann::json::parse(body))) << body;
     EXPECT_EQ(run(body).status, 422) << body;
   }

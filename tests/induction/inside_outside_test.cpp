@@ -39,8 +39,8 @@ std::vector<WeightedSentence> sentences_of(const std::vector<std::string>& lines
   return out;
 }
 
-const std::vector<std::string> kSentences = {"a", "a b c", "a a", "b a b c", "a b c a b c", "a c c a",
-                                             "b a a b c c a b c", "a b c c a b c"};
+const std::vector<std::string> kSentences = {
+    "a", "a b c", "a a", "b a b c", "a b c a b c", "a c c a", "b a a b c c a b c", "a b c c a b c"};
 
 TEST(InsideOutside, InsideEqualsTheEarleyParsersInsideProbability) {
   const auto g = awkward();
@@ -75,7 +75,8 @@ TEST(InsideOutside, ExpectedCountsAreTheDerivativesOfTheLogLikelihood) {
   // Only sentences in the language: drop the others so log P is finite.
   std::vector<WeightedSentence> kept;
   for (const auto& s : sentences)
-    if (expected_counts(compile_chart(g, kProbability, 12), {s}, scratch, false).unparsed == 0) kept.push_back(s);
+    if (expected_counts(compile_chart(g, kProbability, 12), {s}, scratch, false).unparsed == 0)
+      kept.push_back(s);
   sentences = kept;
   ASSERT_GE(sentences.size(), 6u);
   const auto counts = parsed(kProbability);

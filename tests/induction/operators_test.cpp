@@ -6,7 +6,9 @@
 namespace mpseq::induction::testing {
 namespace {
 
-Symbol nt(std::size_t k) { return nonterminal_symbol(k); }
+Symbol nt(std::size_t k) {
+  return nonterminal_symbol(k);
+}
 
 CandidateGrammar lgg(const std::vector<std::string>& lines, std::vector<std::string>& terminals) {
   return least_general_grammar(corpus_of(lines), terminals);

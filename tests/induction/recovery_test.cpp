@@ -45,7 +45,8 @@ TEST(Recovery, IndependentChoicesProduceTheUndemonstratedCombinations) {
     for (const auto& b : second)
       for (const auto& c : third) {
         const Sentence s{a, "close", b, c, "open", "home"};
-        if (k++ % 3 == 1) unseen.push_back(s);
+        if (k++ % 3 == 1)
+          unseen.push_back(s);
         else
           for (int rep = 0; rep < 5; ++rep) demos.push_back(s);
       }
@@ -54,8 +55,9 @@ TEST(Recovery, IndependentChoicesProduceTheUndemonstratedCombinations) {
   const auto learned = build(result.grammar);
   ASSERT_TRUE(learned);
   EXPECT_DOUBLE_EQ(recall(*learned, unseen), 1.0) << text(result.grammar);
-  const auto truth = load("START -> A close B C open home (1.00)\nA -> pick_a (0.5) | pick_b (0.5)\n"
-                          "B -> move_x (0.34) | move_y (0.33) | move_z (0.33)\nC -> place_l (0.5) | place_r (0.5)\n");
+  const auto truth = load(
+      "START -> A close B C open home (1.00)\nA -> pick_a (0.5) | pick_b (0.5)\n"
+      "B -> move_x (0.34) | move_y (0.33) | move_z (0.33)\nC -> place_l (0.5) | place_r (0.5)\n");
   EXPECT_DOUBLE_EQ(precision(*learned, *truth), 1.0) << text(result.grammar);
 }
 
@@ -70,7 +72,8 @@ TEST(Recovery, RepetitionDemonstratedUpToThreeTimesGeneralisesToFourAndFive) {
   const auto result = learn(corpus_of(lines));
   const auto learned = build(result.grammar);
   ASSERT_TRUE(learned);
-  EXPECT_TRUE(accepts(*learned, words("pick place pick place pick place pick place home"))) << text(result.grammar);
+  EXPECT_TRUE(accepts(*learned, words("pick place pick place pick place pick place home")))
+      << text(result.grammar);
   EXPECT_TRUE(accepts(*learned, words("pick place pick place pick place pick place pick place home")))
       << text(result.grammar);
   const auto truth = load("START -> R home (1.00)\nR -> pick place (0.5) | pick place R (0.5)\n");
