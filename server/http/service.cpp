@@ -35,9 +35,13 @@ HttpResponse unavailable(const std::string& detail, const std::string& request_i
   return r;
 }
 
-HttpResponse plain_json(int status, const json& body) { return api::json_response(status, body.dump()); }
+HttpResponse plain_json(int status, const json& body) {
+  return api::json_response(status, body.dump());
+}
 
-bool is_write(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
+bool is_write(const std::string& method) {
+  return method != "GET" && method != "HEAD" && method != "OPTIONS";
+}
 
 std::string outcome_of(const HttpResponse& r) {
   if (r.status == 503) return "rejected";
@@ -67,18 +71,23 @@ void prepare_sequence_body(json& body, int deadline_ms) {
     options["deadline_ms"] = deadline_ms;
 }
 
-std::string job_noun(const Job& job) { return job.kind == Job::Kind::induction ? "induction" : "sequence"; }
+std::string job_noun(const Job& job) {
+  return job.kind == Job::Kind::induction ? "induction" : "sequence";
+}
 
 // What a running job has done so far.
 json progress_json(const Job& job) {
   if (job.kind == Job::Kind::sequence) return {{"evaluations", job.progress.load()}};
   const double best = job.best_score.load();
-  return {{"proposals", job.progress.load()}, {"best_score", std::isfinite(best) ? json(best) : json(nullptr)}};
+  return {{"proposals", job.progress.load()},
+          {"best_score", std::isfinite(best) ? json(best) : json(nullptr)}};
 }
 
 // Finished results share the store's result table; an induction's key is prefixed so that an
 // induction id never answers as a sequence, nor the other way round.
-std::string result_key(const std::string& noun, const std::string& id) { return noun == "induction" ? "induce-" + id : id; }
+std::string result_key(const std::string& noun, const std::string& id) {
+  return noun == "induction" ? "induce-" + id : id;
+}
 
 }  // namespace
 
@@ -98,7 +107,8 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
   add_routes();
 }
 
-api::Request Service::to_api(const HttpRequest& request, const RouteMatch& match, const std::string& request_id) const {
+api::Request Service::to_api(const HttpRequest& request, const RouteMatch& match,
+                             const std::string& request_id) const {
   api::Request r;
   r.body = request.body.empty() && match.route && !match.route->schema.empty() ? "{}" : request.body;
   r.content_type = request.header("content-type").value_or("application/json");
@@ -118,22 +128,32 @@ void Service::add_routes() {
     return Route{"GET", std::move(pattern), std::move(h), {}, "", public_read};
   };
 
-  r.add(get("/healthz", [](const HttpRequest&, const RouteMatch&) { return plain_json(200, {{"status", "ok"}}); },
-            true));
-  r.add(get("/readyz",
-            [this](const HttpRequest&, const RouteMatch& m) {
-              switch (readiness_.load()) {
-                case Readiness::ready: return plain_json(200, {{"status", "ready"}});
-                case Readiness::starting: return unavailable("starting", m.request_id);
-                case Readiness::draining: break;
-              }
-              return unavailable("draining", m.request_id, 5);
-            },
-            true));
+  r.add(get(
+      "/healthz",
+      [](const HttpRequest&, const RouteMatch&) {
+        return plain_json(200, {{"status", "ok"}});
+      },
+      true));
+  r.add(get(
+      "/readyz",
+      [this](const HttpRequest&, const RouteMatch& m) {
+        switch (readiness_.load()) {
+          case Readiness::ready:
+            return plain_json(200, {{"status", "ready"}});
+          case Readiness::starting:
+            return unavailable("starting", m.request_id);
+          case Readiness::draining:
+            break;
+        }
+        return unavailable("draining", m.request_id, 5);
+      },
+      true));
   r.add(get("/metrics", [this](const HttpRequest&, const RouteMatch&) {
     if (store_) {
-      metrics_.set_resources("grammar", static_cast<double>(store_->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
-      metrics_.set_resources("library", static_cast<double>(store_->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
+      metrics_.set_resources(
+          "grammar", static_cast<double>(store_->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
+      metrics_.set_resources(
+          "library", static_cast<double>(store_->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
     }
     metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
     if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
@@ -144,29 +164,31 @@ void Service::add_routes() {
     res.body = metrics_.serialize();
     return res;
   }));
-  r.add(get("/openapi.json",
-            [](const HttpRequest&, const RouteMatch&) {
-              const auto doc = api::embedded_schema("openapi.json");
-              HttpResponse res;
-              res.status = doc ? 200 : 404;
-              res.body = doc ? std::string(*doc) : "{}";
-              return res;
-            },
-            true));
-  r.add(get("/v1/schemas/{name}.json",
-            [](const HttpRequest&, const RouteMatch& m) {
-              const auto name = m.params.at("name");
-              const auto doc = name == "openapi" ? std::nullopt : api::embedded_schema(name + ".json");
-              if (!doc)
-                return api::problem(404, "Not Found", "no schema named " + name, {Problem{"", "unknown schema"}},
-                                    m.request_id);
-              HttpResponse res;
-              res.status = 200;
-              res.content_type = "application/schema+json";
-              res.body = std::string(*doc);
-              return res;
-            },
-            true));
+  r.add(get(
+      "/openapi.json",
+      [](const HttpRequest&, const RouteMatch&) {
+        const auto doc = api::embedded_schema("openapi.json");
+        HttpResponse res;
+        res.status = doc ? 200 : 404;
+        res.body = doc ? std::string(*doc) : "{}";
+        return res;
+      },
+      true));
+  r.add(get(
+      "/v1/schemas/{name}.json",
+      [](const HttpRequest&, const RouteMatch& m) {
+        const auto name = m.params.at("name");
+        const auto doc = name == "openapi" ? std::nullopt : api::embedded_schema(name + ".json");
+        if (!doc)
+          return api::problem(404, "Not Found", "no schema named " + name, {Problem{"", "unknown schema"}},
+                              m.request_id);
+        HttpResponse res;
+        res.status = 200;
+        res.content_type = "application/schema+json";
+        res.body = std::string(*doc);
+        return res;
+      },
+      true));
 
   for (const auto kind : {ResourceKind::grammar, ResourceKind::library}) {
     const std::string base = api::collection_path(kind);
@@ -211,7 +233,8 @@ void Service::add_routes() {
               [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
                 const auto rid = m.request_id;
                 auto request = to_api(req, m, rid);
-                return evaluate(req, "learn", rid, [request](const api::Context&) { return api::handle_learn(request); });
+                return evaluate(req, "learn", rid,
+                                [request](const api::Context&) { return api::handle_learn(request); });
               },
               kJson, "demonstrations.json"});
   r.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
@@ -219,7 +242,8 @@ void Service::add_routes() {
                 const auto rid = m.request_id;
                 auto stored = store_->find(ResourceKind::library, m.params.at("id"));
                 if (!stored)
-                  return api::problem(404, "Not Found", "no library with id or name '" + m.params.at("id") + "'",
+                  return api::problem(404, "Not Found",
+                                      "no library with id or name '" + m.params.at("id") + "'",
                                       {Problem{"", "unknown library"}}, rid);
                 auto request = to_api(req, m, rid);
                 auto library = stored->library;
@@ -229,11 +253,10 @@ void Service::add_routes() {
               },
               kJson, "condition_request.json"});
 
-  r.add(Route{"POST", "/v1/sequences",
-              [this](const HttpRequest& req, const RouteMatch& m) {
-                return post_sequence(req, m, m.request_id);
-              },
-              kJson, "sequence_request.json"});
+  r.add(Route{
+      "POST", "/v1/sequences",
+      [this](const HttpRequest& req, const RouteMatch& m) { return post_sequence(req, m, m.request_id); },
+      kJson, "sequence_request.json"});
   r.add(get("/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
     return get_result(m, m.request_id, "sequence");
   }));
@@ -241,9 +264,10 @@ void Service::add_routes() {
                 return delete_result(m, m.request_id, "sequence");
               }});
 
-  r.add(Route{"POST", "/v1/grammars/induce",
-              [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); },
-              kJson, "induction_request.json"});
+  r.add(Route{
+      "POST", "/v1/grammars/induce",
+      [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); },
+      kJson, "induction_request.json"});
   r.add(get("/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
     return get_result(m, m.request_id, "induction");
   }));
@@ -269,7 +293,8 @@ void Service::add_routes() {
               kJson, "tictactoe_move_request.json"});
 }
 
-HttpResponse Service::evaluate(const HttpRequest& request, const std::string& kind, const std::string& request_id,
+HttpResponse Service::evaluate(const HttpRequest& request, const std::string& kind,
+                               const std::string& request_id,
                                std::function<api::Response(const api::Context&)> work) {
   struct Task {
     std::atomic<bool> cancel{false};
@@ -281,18 +306,20 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   api::ResourceStore* store = store_;
   api::ArrayTextCache* cache = text_cache_.get();
   primitives::AdaptationCache* adaptations = adaptations_.get();
-  const auto submitted = pool_.try_submit([task, work = std::move(work), store, cache, adaptations,
-                                           request_id] {
-    api::Context context{store, &task->cancel, &task->progress, cache, adaptations};
-    try {
-      task->done.set_value(work(context));
-    } catch (const std::exception& e) {
-      log_event(spdlog::level::err, "evaluation threw", {{"request_id", request_id}, {"what", e.what()}});
-      task->done.set_value(api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, request_id));
-    } catch (...) {
-      task->done.set_value(api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, request_id));
-    }
-  });
+  const auto submitted =
+      pool_.try_submit([task, work = std::move(work), store, cache, adaptations, request_id] {
+        api::Context context{store, &task->cancel, &task->progress, cache, adaptations};
+        try {
+          task->done.set_value(work(context));
+        } catch (const std::exception& e) {
+          log_event(spdlog::level::err, "evaluation threw", {{"request_id", request_id}, {"what", e.what()}});
+          task->done.set_value(api::problem(500, "Internal Server Error",
+                                            "the evaluation failed unexpectedly", {}, request_id));
+        } catch (...) {
+          task->done.set_value(api::problem(500, "Internal Server Error",
+                                            "the evaluation failed unexpectedly", {}, request_id));
+        }
+      });
   if (!submitted) {
     metrics_.observe_evaluation(kind, "rejected", 0.0);
     return unavailable("the evaluation queue is full; retry shortly", request_id);
@@ -300,13 +327,16 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   const auto start = Clock::now();
   // The handler's own deadline (a sequence's deadline_ms, capped) normally ends it first; this
   // is the backstop, with a grace for the handler to notice and answer.
-  const auto deadline = start + std::chrono::milliseconds(config_.deadline_ms) + std::chrono::milliseconds(1000);
+  const auto deadline =
+      start + std::chrono::milliseconds(config_.deadline_ms) + std::chrono::milliseconds(1000);
   bool deadline_hit = false;
   bool client_gone = false;
   while (future.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
     if (task->cancel) continue;
-    if (request.client_gone && request.client_gone()) client_gone = true;
-    else if (Clock::now() > deadline) deadline_hit = true;
+    if (request.client_gone && request.client_gone())
+      client_gone = true;
+    else if (Clock::now() > deadline)
+      deadline_hit = true;
     if (client_gone || deadline_hit || cancel_all_) task->cancel = true;
   }
   auto response = future.get();
@@ -331,7 +361,8 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   // it (a caller that skipped dispatch) it is parsed here, with the same limits and problems.
   auto body = m.body;
   if (!body) {
-    auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+    auto parsed =
+        api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
     if (!parsed) return api::problem(parsed.error(), rid);
     body = std::make_shared<json>(std::move(*parsed));
   }
@@ -344,7 +375,8 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
 
   // The finished body: the handler's answer with our id (or, for a failure, the problem).
   auto finish_body = [id](const api::Response& r, bool cancelled, std::uint64_t progress) {
-    if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{') return with_id(r.body, id);
+    if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{')
+      return with_id(r.body, id);
     if (cancelled)
       return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
     return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
@@ -357,46 +389,66 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
     if (response.status < 200 || response.status >= 300) return response;
     response.body = finish_body(response, false, 0);
     if (auto stored = store->put_sequence(id, response.body); !stored)
-      log_event(spdlog::level::err, "cannot store a sequence", {{"request_id", rid}, {"error", stored.error().message}});
+      log_event(spdlog::level::err, "cannot store a sequence",
+                {{"request_id", rid}, {"error", stored.error().message}});
     response.status = 201;
     response.headers.emplace_back("Location", location);
     return response;
   }
 
   auto job = jobs_.create(id);
-  const auto submitted = pool_.try_submit([this, job, request, store, finish_body, rid] {
-    job->state = Job::State::running;
-    const auto start = Clock::now();
-    api::Context context{store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get()};
-    api::Response r;
-    try {
-      r = api::handle_sequence(*request, context, rid);
-    } catch (...) {
-      r = api::problem(500, "Internal Server Error", "the evaluation failed unexpectedly", {}, rid);
-    }
-    const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
-    const auto body = finish_body(r, cancelled, job->progress.load());
-    if (auto stored = store->put_sequence(job->id, body); !stored)
-      log_event(spdlog::level::err, "cannot store a sequence", {{"request_id", rid}, {"error", stored.error().message}});
-    metrics_.observe_evaluation("sequence", cancelled ? "cancelled" : outcome_of(r),
-                                std::chrono::duration<double>(Clock::now() - start).count());
-    job->state = Job::State::finished;
-    jobs_.remove(job->id);
-  });
-  if (!submitted) {
-    jobs_.remove(id);
-    metrics_.observe_evaluation("sequence", "rejected", 0.0);
+  auto work = [request, rid](const api::Context& context) {
+    return api::handle_sequence(*request, context, rid);
+  };
+  auto result = [finish_body, job](const api::Response& r, bool cancelled) {
+    return finish_body(r, cancelled, job->progress.load());
+  };
+  if (!submit_job(job, job->id, std::move(work), std::move(result), rid))
     return unavailable("the evaluation queue is full; retry shortly", rid);
-  }
   auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", {{"evaluations", 0}}}});
   response.headers.emplace_back("Location", location);
   return response;
 }
 
+bool Service::submit_job(const std::shared_ptr<Job>& job, std::string key,
+                         std::function<api::Response(const api::Context&)> work,
+                         std::function<std::string(const api::Response&, bool cancelled)> result,
+                         const std::string& rid) {
+  const std::string kind = job_noun(*job);
+  api::ResourceStore* store = store_;
+  const auto submitted = pool_.try_submit(
+      [this, job, key, work = std::move(work), result = std::move(result), store, kind, rid] {
+        job->state = Job::State::running;
+        const auto start = Clock::now();
+        api::Context context{
+            store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get(), &job->best_score};
+        api::Response r;
+        try {
+          r = work(context);
+        } catch (...) {
+          r = api::problem(500, "Internal Server Error", "the " + kind + " failed unexpectedly", {}, rid);
+        }
+        const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
+        if (auto stored = store->put_sequence(key, result(r, cancelled)); !stored)
+          log_event(spdlog::level::err, "cannot store a result",
+                    {{"request_id", rid}, {"kind", kind}, {"error", stored.error().message}});
+        metrics_.observe_evaluation(kind, cancelled ? "cancelled" : outcome_of(r),
+                                    std::chrono::duration<double>(Clock::now() - start).count());
+        job->state = Job::State::finished;
+        jobs_.remove(job->id);
+      });
+  if (!submitted) {
+    jobs_.remove(job->id);
+    metrics_.observe_evaluation(kind, "rejected", 0.0);
+  }
+  return submitted;
+}
+
 HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
   auto body = m.body;
   if (!body) {
-    auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+    auto parsed =
+        api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
     if (!parsed) return api::problem(parsed.error(), rid);
     body = std::make_shared<json>(std::move(*parsed));
   }
@@ -419,34 +471,18 @@ HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m
   const auto id = random_hex(16);
   const std::string location = "/v1/grammars/induce/" + id;
   auto job = jobs_.create(id, Job::Kind::induction);
-  const auto submitted = pool_.try_submit([this, job, request, store, budget, rid] {
-    job->state = Job::State::running;
-    const auto start = Clock::now();
-    api::Context context{store, &job->cancel, &job->progress, nullptr, nullptr, &job->best_score};
-    api::Response r;
-    try {
-      r = api::handle_induce(*request, context, store, start + budget, rid);
-    } catch (...) {
-      r = api::problem(500, "Internal Server Error", "the induction failed unexpectedly", {}, rid);
-    }
-    const bool ok = r.status >= 200 && r.status < 300;
-    const bool cancelled = job->cancel && !ok;
-    std::string result;
-    if (ok) result = with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
-    else if (cancelled) result = json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
-    else result = json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
-    if (auto stored = store->put_sequence(result_key("induction", job->id), result); !stored)
-      log_event(spdlog::level::err, "cannot store an induction", {{"request_id", rid}, {"error", stored.error().message}});
-    metrics_.observe_evaluation("induction", cancelled ? "cancelled" : outcome_of(r),
-                                std::chrono::duration<double>(Clock::now() - start).count());
-    job->state = Job::State::finished;
-    jobs_.remove(job->id);
-  });
-  if (!submitted) {
-    jobs_.remove(id);
-    metrics_.observe_evaluation("induction", "rejected", 0.0);
+  auto work = [request, store, budget, rid](const api::Context& context) {
+    return api::handle_induce(*request, context, store, Clock::now() + budget, rid);
+  };
+  auto result = [job](const api::Response& r, bool cancelled) {
+    if (r.status >= 200 && r.status < 300)
+      return with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
+    if (cancelled)
+      return json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
+    return json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
+  };
+  if (!submit_job(job, result_key("induction", id), std::move(work), std::move(result), rid))
     return unavailable("the evaluation queue is full; retry shortly", rid);
-  }
   auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", progress_json(*job)}});
   response.headers.emplace_back("Location", location);
   return response;
@@ -456,13 +492,15 @@ HttpResponse Service::get_result(const RouteMatch& m, const std::string& rid, co
   const auto& id = m.params.at("id");
   if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun) {
     const char* state = job->state == Job::State::queued ? "queued" : "running";
-    auto r = plain_json(200, {{"id", id}, {"status", job->cancel ? "cancelling" : state}, {"progress", progress_json(*job)}});
+    auto r = plain_json(
+        200, {{"id", id}, {"status", job->cancel ? "cancelling" : state}, {"progress", progress_json(*job)}});
     r.headers.emplace_back("Retry-After", "1");
     r.headers.emplace_back("Cache-Control", "no-store");
     return r;
   }
   if (auto body = store_->sequence(result_key(noun, id))) return api::json_response(200, *body);
-  return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'", {Problem{"", "unknown " + noun}}, rid);
+  return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
+                      {Problem{"", "unknown " + noun}}, rid);
 }
 
 HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
@@ -474,7 +512,8 @@ HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid,
   auto removed = store_->remove_sequence(result_key(noun, id));
   if (!removed) return api::problem(removed.error(), rid);
   if (!*removed)
-    return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'", {Problem{"", "unknown " + noun}}, rid);
+    return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
+                        {Problem{"", "unknown " + noun}}, rid);
   HttpResponse r;
   r.status = 204;
   r.content_type.clear();
@@ -545,7 +584,8 @@ HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, s
     if (!allowed.empty()) {
       std::string allow;
       for (const auto& a : allowed) allow += (allow.empty() ? "" : ", ") + a + (a == "GET" ? ", HEAD" : "");
-      auto r = api::problem(405, "Method Not Allowed", req.method + " is not allowed on " + req.path, {}, rid);
+      auto r =
+          api::problem(405, "Method Not Allowed", req.method + " is not allowed on " + req.path, {}, rid);
       r.headers.emplace_back("Allow", allow);
       return r;
     }
@@ -564,17 +604,18 @@ HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, s
     if (!body) {
       const auto& e = body.error();
       return api::problem(e.code == ErrorCode::limit_exceeded ? 413 : 400,
-                          e.code == ErrorCode::limit_exceeded ? "Content Too Large" : "Bad Request", e.message,
-                          e.problems, rid);
+                          e.code == ErrorCode::limit_exceeded ? "Content Too Large" : "Bad Request",
+                          e.message, e.problems, rid);
     }
-    if (auto valid = api::validate_against_schema(route.schema, *body); !valid) return api::problem(valid.error(), rid);
+    if (auto valid = api::validate_against_schema(route.schema, *body); !valid)
+      return api::problem(valid.error(), rid);
     match->body = std::make_shared<json>(std::move(*body));
   }
   return route.handler(req, *match);
 }
 
-void Service::finish(const HttpRequest& req, HttpResponse& res, const std::string& rid, const std::string& label,
-                     Clock::time_point start) {
+void Service::finish(const HttpRequest& req, HttpResponse& res, const std::string& rid,
+                     const std::string& label, Clock::time_point start) {
   res.headers.emplace_back("X-Request-Id", rid);
   res.headers.emplace_back("X-Content-Type-Options", "nosniff");
   cors_.decorate(req, res);
@@ -601,7 +642,8 @@ HttpResponse Service::handle(const HttpRequest& request) {
   try {
     response = dispatch(request, rid, label);
   } catch (const std::exception& e) {
-    log_event(spdlog::level::err, "handler threw", {{"request_id", rid}, {"route", label}, {"what", e.what()}});
+    log_event(spdlog::level::err, "handler threw",
+              {{"request_id", rid}, {"route", label}, {"what", e.what()}});
     response = api::problem(500, "Internal Server Error", "the request failed unexpectedly", {}, rid);
   } catch (...) {
     response = api::problem(500, "Internal Server Error", "the request failed unexpectedly", {}, rid);

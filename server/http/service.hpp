@@ -45,7 +45,10 @@ class Service {
   std::size_t in_flight() const { return in_flight_.load() + jobs_.active(); }
   const Router& router() const { return router_; }
   // Stop every running evaluation (the drain deadline passed).
-  void cancel_all() { cancel_all_ = true; jobs_.cancel_all(); }
+  void cancel_all() {
+    cancel_all_ = true;
+    jobs_.cancel_all();
+  }
 
  private:
   struct Outcome;
@@ -55,15 +58,25 @@ class Service {
   HttpResponse dispatch(const HttpRequest& request, const std::string& request_id, std::string& route_label);
   void finish(const HttpRequest& request, HttpResponse& response, const std::string& request_id,
               const std::string& route_label, std::chrono::steady_clock::time_point start);
-  api::Request to_api(const HttpRequest& request, const RouteMatch& match, const std::string& request_id) const;
+  api::Request to_api(const HttpRequest& request, const RouteMatch& match,
+                      const std::string& request_id) const;
 
   // Runs `work` on the evaluation pool and waits, cancelling it when the client goes away or
   // the deadline passes. 503 + Retry-After when the queue is full.
   HttpResponse evaluate(const HttpRequest& request, const std::string& kind, const std::string& request_id,
                         std::function<api::Response(const api::Context&)> work);
 
-  HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
-  HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
+  HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match,
+                             const std::string& request_id);
+  // Runs `work` on the pool as the asynchronous `job`; the text `result` makes of its response (and
+  // whether it was cancelled) is stored under `key` for GET to find. False (job forgotten) when the
+  // queue is full.
+  bool submit_job(const std::shared_ptr<Job>& job, std::string key,
+                  std::function<api::Response(const api::Context&)> work,
+                  std::function<std::string(const api::Response&, bool cancelled)> result,
+                  const std::string& request_id);
+  HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match,
+                              const std::string& request_id);
   // GET and DELETE of an asynchronous job's result: `noun` names it in messages ("sequence",
   // "induction"), and the running job's progress says what it counts.
   HttpResponse get_result(const RouteMatch& match, const std::string& request_id, const std::string& noun);

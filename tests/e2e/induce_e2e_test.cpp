@@ -14,6 +14,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "example_server_test.hpp"
 #include "server_process.hpp"
 
 namespace mpseq::e2e {
@@ -47,30 +48,10 @@ json tictactoe_request() {
   return {{"sequences", sequences}, {"terminals", terminals}, {"library", "tictactoe"}, {"seed", 3}};
 }
 
-class InduceTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    data_dir_ = new std::string(make_temp_dir("mpseq-induce-e2e"));
-    server_ =
-        new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
-    ASSERT_TRUE(server_->wait_ready()) << server_->log();
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(server_->terminate(), 0) << server_->log();
-    delete server_;
-    std::filesystem::remove_all(*data_dir_);
-    delete data_dir_;
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", server_->port());
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-  static ServerProcess* server_;
-  static std::string* data_dir_;
+struct InduceTag {
+  static constexpr const char* kPrefix = "mpseq-induce-e2e";
 };
-ServerProcess* InduceTest::server_ = nullptr;
-std::string* InduceTest::data_dir_ = nullptr;
+using InduceTest = ExampleServerTest<InduceTag>;
 
 json body_of(const httplib::Result& r) {
   return json::parse(r->body, nullptr, false);
@@ -91,7 +72,7 @@ json poll(httplib::Client& c, const std::string& url, std::vector<json>* seen = 
 }
 
 TEST_F(InduceTest, LearnStoreAndSequenceWithTheLearnedGrammar) {
-  auto c = client();
+  auto c = client(60);
   auto request = tictactoe_request();
   request["store"] = true;
   request["name"] = "learned_move";
@@ -133,7 +114,7 @@ TEST_F(InduceTest, LearnStoreAndSequenceWithTheLearnedGrammar) {
 }
 
 TEST_F(InduceTest, AnAsynchronousJobReportsProgressAndEndsWithTheSameGrammar) {
-  auto c = client();
+  auto c = client(60);
   auto request = tictactoe_request();
   auto sync = c.Post("/v1/grammars/induce", request.dump(), "application/json");
   ASSERT_TRUE(sync);
@@ -162,7 +143,7 @@ TEST_F(InduceTest, AnAsynchronousJobReportsProgressAndEndsWithTheSameGrammar) {
 }
 
 TEST_F(InduceTest, ALongJobCanBeWatchedAndCancelled) {
-  auto c = client();
+  auto c = client(60);
   // 300 distinct demonstrations and a long MCMC: seconds of work, cancelled after progress shows.
   json sequences = json::array();
   for (int k = 0; k < 300; ++k) {
@@ -194,7 +175,7 @@ TEST_F(InduceTest, ALongJobCanBeWatchedAndCancelled) {
 }
 
 TEST_F(InduceTest, BadInputIsAPointedProblem) {
-  auto c = client();
+  auto c = client(60);
   const auto expect = [&](const std::string& body, int status, const std::string& pointer) {
     auto r = c.Post("/v1/grammars/induce", body, "application/json");
     ASSERT_TRUE(r);

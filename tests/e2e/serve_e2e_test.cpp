@@ -20,6 +20,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "example_server_test.hpp"
 #include "server_process.hpp"
 
 namespace mpseq::e2e {
@@ -34,38 +35,23 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-std::string example(const std::string& relative) { return read_file(source_dir() + "/examples/" + relative); }
+std::string example(const std::string& relative) {
+  return read_file(source_dir() + "/examples/" + relative);
+}
 
 const char* kGrammarText =
     "@name e2e_toy\n"
     "START -> a B (0.5) | b (0.5)\n"
     "B -> c (1.0)\n";
 
-class ServeTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    data_dir_ = new std::string(make_temp_dir("mpseq-e2e"));
-    server_ = new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
-    ASSERT_TRUE(server_->wait_ready()) << server_->log();
-  }
-  static void TearDownTestSuite() {
-    EXPECT_EQ(server_->terminate(), 0) << server_->log();
-    delete server_;
-    std::filesystem::remove_all(*data_dir_);
-    delete data_dir_;
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", server_->port());
-    c.set_read_timeout(30, 0);
-    return c;
-  }
-  static ServerProcess* server_;
-  static std::string* data_dir_;
+struct ServeTag {
+  static constexpr const char* kPrefix = "mpseq-e2e";
 };
-ServerProcess* ServeTest::server_ = nullptr;
-std::string* ServeTest::data_dir_ = nullptr;
+using ServeTest = ExampleServerTest<ServeTag>;
 
-json body_of(const httplib::Result& r) { return json::parse(r->body, nullptr, false); }
+json body_of(const httplib::Result& r) {
+  return json::parse(r->body, nullptr, false);
+}
 
 void expect_problem(const httplib::Result& r, int status) {
   ASSERT_TRUE(r);
@@ -214,7 +200,8 @@ TEST_F(ServeTest, LibraryCrudAndCondition) {
   ASSERT_TRUE(cond);
   EXPECT_EQ(cond->status, 200) << cond->body;
   EXPECT_TRUE(body_of(cond).contains("points"));
-  expect_problem(c.Post("/v1/libraries/" + id + "/primitives/no_such/condition", R"({"points": []})", "application/json"),
+  expect_problem(c.Post("/v1/libraries/" + id + "/primitives/no_such/condition", R"({"points": []})",
+                        "application/json"),
                  404);
   expect_problem(c.Post("/v1/libraries/" + id + "/primitives/" + primitive + "/condition", R"({"points": 3})",
                         "application/json"),
@@ -223,15 +210,18 @@ TEST_F(ServeTest, LibraryCrudAndCondition) {
 
 TEST_F(ServeTest, LearnParseSample) {
   auto c = client();
-  json demos = {{"dims", {"x"}}, {"basis", {{"n", 4}}},
-                {"demonstrations", {{{"points", {{0.0}, {0.5}, {1.0}}}}, {{"points", {{0.1}, {0.6}, {1.1}, {1.2}}}}}}};
+  json demos = {
+      {"dims", {"x"}},
+      {"basis", {{"n", 4}}},
+      {"demonstrations", {{{"points", {{0.0}, {0.5}, {1.0}}}}, {{"points", {{0.1}, {0.6}, {1.1}, {1.2}}}}}}};
   auto learned = c.Post("/v1/libraries/learn", demos.dump(), "application/json");
   ASSERT_TRUE(learned);
   EXPECT_EQ(learned->status, 200) << learned->body;
   EXPECT_EQ(body_of(learned)["type"], "promp");
 
-  auto parsed = c.Post("/v1/grammars/tictactoe/parse",
-                       R"({"sequence": ["pick_far", "close", "place_left", "open", "home"]})", "application/json");
+  auto parsed =
+      c.Post("/v1/grammars/tictactoe/parse",
+             R"({"sequence": ["pick_far", "close", "place_left", "open", "home"]})", "application/json");
   ASSERT_TRUE(parsed);
   ASSERT_EQ(parsed->status, 200) << parsed->body;
   // The paper's grammar: 1.0 * 0.6 * 0.47 * 1.0 = 0.282.
@@ -337,8 +327,8 @@ TEST_F(ServeTest, MetricsOpenApiSchemasAndWebUi) {
     ASSERT_TRUE(t);
     EXPECT_EQ(t->status, 200);
   }
-  for (const char* attack : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/..%2fCMakeLists.txt", "/.hidden",
-                             "/index.html%00.png", "/js/../../CMakeLists.txt"}) {
+  for (const char* attack : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/..%2fCMakeLists.txt",
+                             "/.hidden", "/index.html%00.png", "/js/../../CMakeLists.txt"}) {
     auto r = c.Get(attack);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 404) << attack;
@@ -355,9 +345,10 @@ TEST_F(ServeTest, EveryOpenApiRouteIsRouted) {
   int checked = 0;
   for (const auto& [path, methods] : doc["paths"].items()) {
     std::string concrete = path;
-    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-             {"{id}", "tictactoe"}, {"{name}", "grammar"}}) {
-      for (auto at = concrete.find(from); at != std::string::npos; at = concrete.find(from)) concrete.replace(at, from.size(), to);
+    for (const auto& [from, to] :
+         std::vector<std::pair<std::string, std::string>>{{"{id}", "tictactoe"}, {"{name}", "grammar"}}) {
+      for (auto at = concrete.find(from); at != std::string::npos; at = concrete.find(from))
+        concrete.replace(at, from.size(), to);
     }
     for (const auto& [method, op] : methods.items()) {
       if (method != "get" && method != "post" && method != "delete") continue;
@@ -366,7 +357,8 @@ TEST_F(ServeTest, EveryOpenApiRouteIsRouted) {
                                   : c.Delete(concrete + "-not-there");
       ASSERT_TRUE(r) << method << " " << concrete;
       EXPECT_NE(r->status, 405) << method << " " << concrete;
-      EXPECT_EQ(r->body.find("no route for"), std::string::npos) << method << " " << concrete << ": " << r->body;
+      EXPECT_EQ(r->body.find("no route for"), std::string::npos)
+          << method << " " << concrete << ": " << r->body;
       EXPECT_LT(r->status, 500) << method << " " << concrete << ": " << r->body;
       ++checked;
     }
@@ -384,7 +376,8 @@ TEST_F(ServeTest, ConcurrentClients) {
       for (int i = 0; i < kRequests; ++i) {
         const std::string g = "@name concurrent\nS -> x" + std::to_string(t) + " (1.0)\n";
         auto up = c.Post("/v1/grammars", g, "text/plain");
-        auto parse = c.Post("/v1/grammars/tictactoe/parse", R"({"sequence": ["pick_near", "close", "place_left", "open", "home"]})",
+        auto parse = c.Post("/v1/grammars/tictactoe/parse",
+                            R"({"sequence": ["pick_near", "close", "place_left", "open", "home"]})",
                             "application/json");
         if (up && up->status < 300 && parse && parse->status == 200) ++ok;
       }
@@ -393,7 +386,9 @@ TEST_F(ServeTest, ConcurrentClients) {
   EXPECT_EQ(ok.load(), kClients * kRequests);
 }
 
-std::string status_line(const std::string& response) { return response.substr(0, response.find("\r\n")); }
+std::string status_line(const std::string& response) {
+  return response.substr(0, response.find("\r\n"));
+}
 
 TEST_F(ServeTest, HardeningRulesStopTheirAttacks) {
   const int port = server_->port();
@@ -406,33 +401,44 @@ TEST_F(ServeTest, HardeningRulesStopTheirAttacks) {
       // Chunked body smuggling a second request: refused before the body is read, and the
       // connection closed, so the smuggled GET is never answered.
       {"transfer-encoding",
-       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nTransfer-Encoding: chunked\r\n\r\n"
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nTransfer-Encoding: "
+       "chunked\r\n\r\n"
        "5\r\nhello\r\n0\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n",
        "411"},
-      {"no content-length", "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\n\r\n", "411"},
+      {"no content-length", "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\n\r\n",
+       "411"},
       {"duplicate content-length",
-       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 2\r\nContent-Length: 40\r\n\r\nab",
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: "
+       "2\r\nContent-Length: 40\r\n\r\nab",
        "400"},
-      {"malformed content-length", "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 1x\r\n\r\na",
+      {"malformed content-length",
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 1x\r\n\r\na",
        "400"},
       {"content-encoding",
-       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Encoding: gzip\r\nContent-Length: 2\r\n\r\n{}",
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Encoding: "
+       "gzip\r\nContent-Length: 2\r\n\r\n{}",
        "415"},
       {"unexpected content-type",
-       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: application/x-www-form-urlencoded\r\nContent-Length: 3\r\n\r\na=b",
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: "
+       "application/x-www-form-urlencoded\r\nContent-Length: 3\r\n\r\na=b",
        "415"},
       {"text body where only JSON is taken",
-       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 2\r\n\r\n{}", "415"},
-      {"percent-encoded CRLF in a header", "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Note: a%0d%0aSet-Cookie: s=1\r\n\r\n", "400"},
+       "POST /v1/libraries HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 2\r\n\r\n{}",
+       "415"},
+      {"percent-encoded CRLF in a header",
+       "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Note: a%0d%0aSet-Cookie: s=1\r\n\r\n", "400"},
       {"bare CR in a header", "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Note: a\rb\r\n\r\n", "400"},
       {"client REMOTE_ADDR", "GET /healthz HTTP/1.1\r\nHost: x\r\nREMOTE_ADDR: 10.1.2.3\r\n\r\n", "400"},
       {"client LOCAL_ADDR", "GET /healthz HTTP/1.1\r\nHost: x\r\nLOCAL_ADDR: 10.1.2.3\r\n\r\n", "400"},
       {"body over the limit",
-       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: 999999999\r\n\r\nS", "413"},
+       "POST /v1/grammars HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: "
+       "999999999\r\n\r\nS",
+       "413"},
       {"body on GET", "GET /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello", "400"},
       // Refused before routing: httplib's regex router recursed once per byte of the path, leaving
       // megabytes of resident stack in every connection thread that saw one.
-      {"path over 1 KiB", "GET /v1/grammars/" + std::string(2000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n", "414"},
+      {"path over 1 KiB", "GET /v1/grammars/" + std::string(2000, 'a') + " HTTP/1.1\r\nHost: x\r\n\r\n",
+       "414"},
   };
   for (const auto& a : attacks) {
     const auto response = raw_exchange(port, a.request);
@@ -500,7 +506,9 @@ TEST_F(ServeTest, RangeNeverTruncatesAProblem) {
   ASSERT_TRUE(ok);
   EXPECT_EQ(ok->status, 200);
   EXPECT_EQ(body_of(ok)["status"], "ok");
-  const auto raw = raw_exchange(server_->port(), "GET /v1/grammars/x HTTP/1.1\r\nHost: x\r\nRange: bytes=zz\r\nConnection: close\r\n\r\n");
+  const auto raw =
+      raw_exchange(server_->port(),
+                   "GET /v1/grammars/x HTTP/1.1\r\nHost: x\r\nRange: bytes=zz\r\nConnection: close\r\n\r\n");
   const auto body = raw.substr(raw.find("\r\n\r\n") + 4);
   EXPECT_TRUE(json::parse(body.substr(0, body.rfind('}') + 1), nullptr, false).is_object()) << raw;
 }
@@ -575,7 +583,8 @@ TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
       int error = 0;
       socklen_t len = sizeof error;
       if (poll(&p, 1, 0) == 1 &&
-          getsockopt(fds[static_cast<std::size_t>(i)], SOL_SOCKET, SO_ERROR, &error, &len) == 0 && error == 0) {
+          getsockopt(fds[static_cast<std::size_t>(i)], SOL_SOCKET, SO_ERROR, &error, &len) == 0 &&
+          error == 0) {
         done[static_cast<std::size_t>(i)] = true;
         ++connected;
       }
@@ -599,7 +608,8 @@ TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
 TEST(ServeLogTest, RequestLinesFollowTheLogLevel) {
   for (const bool quiet : {false, true}) {
     const auto dir = make_temp_dir("mpseq-e2e-log");
-    ServerProcess server(dir, quiet ? std::vector<std::string>{"--log-level", "warn"} : std::vector<std::string>{});
+    ServerProcess server(
+        dir, quiet ? std::vector<std::string>{"--log-level", "warn"} : std::vector<std::string>{});
     ASSERT_TRUE(server.wait_ready()) << server.log();
     httplib::Client c("127.0.0.1", server.port());
     auto h = c.Get("/healthz");
@@ -694,7 +704,8 @@ TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
     // The process serving is the re-executed one (same pid), with the count in its environment.
     const std::string environ = read_file("/proc/" + std::to_string(server.pid()) + "/environ");
     const bool tuned_here = environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos;
-    EXPECT_EQ(tuned_here, env.empty()) << "re-executed only when neither the operator nor the switch said otherwise";
+    EXPECT_EQ(tuned_here, env.empty())
+        << "re-executed only when neither the operator nor the switch said otherwise";
     if (env.empty()) {
       EXPECT_NE(environ.find("GLIBC_TUNABLES=glibc.malloc.tcache_count=200"), std::string::npos);
     }
@@ -747,7 +758,8 @@ TEST(ServeRestartTest, RestartOnTheSameDataDirKeepsEverything) {
     ASSERT_TRUE(again);
     EXPECT_EQ(again->status, 200);
     // The stored grammar still evaluates after the restart.
-    auto fresh = c.Post("/v1/sequences", example("tictactoe/requests/stone0_field6.json"), "application/json");
+    auto fresh =
+        c.Post("/v1/sequences", example("tictactoe/requests/stone0_field6.json"), "application/json");
     ASSERT_TRUE(fresh);
     EXPECT_EQ(fresh->status, 201);
     EXPECT_EQ(body_of(fresh)["sequences"], sequence["sequences"]);
@@ -774,8 +786,10 @@ TEST(ServeAuthTest, WritesNeedTheBearerTokenAndItIsNeverLogged) {
   auto anonymous = c.Post("/v1/grammars", kGrammarText, "text/plain");
   expect_problem(anonymous, 401);
   EXPECT_EQ(anonymous->get_header_value("WWW-Authenticate").rfind("Bearer", 0), 0u);
-  expect_problem(c.Post("/v1/grammars", {{"Authorization", "Basic " + token}}, kGrammarText, "text/plain"), 401);
-  auto wrong = c.Post("/v1/grammars", {{"Authorization", "Bearer " + token + "x"}}, kGrammarText, "text/plain");
+  expect_problem(c.Post("/v1/grammars", {{"Authorization", "Basic " + token}}, kGrammarText, "text/plain"),
+                 401);
+  auto wrong =
+      c.Post("/v1/grammars", {{"Authorization", "Bearer " + token + "x"}}, kGrammarText, "text/plain");
   expect_problem(wrong, 401);
   auto right = c.Post("/v1/grammars", {{"Authorization", "Bearer " + token}}, kGrammarText, "text/plain");
   ASSERT_TRUE(right);
@@ -792,14 +806,16 @@ TEST(ServeAuthTest, WritesNeedTheBearerTokenAndItIsNeverLogged) {
   auto other = c.Get("/healthz", {{"Origin", "https://evil.example"}});
   ASSERT_TRUE(other);
   EXPECT_FALSE(other->has_header("Access-Control-Allow-Origin"));
-  auto preflight = c.Options("/v1/grammars", {{"Origin", "https://evil.example"}, {"Access-Control-Request-Method", "POST"}});
+  auto preflight = c.Options("/v1/grammars",
+                             {{"Origin", "https://evil.example"}, {"Access-Control-Request-Method", "POST"}});
   ASSERT_TRUE(preflight);
   EXPECT_EQ(preflight->status, 403);
-  auto good_preflight =
-      c.Options("/v1/grammars", {{"Origin", "https://ui.example"}, {"Access-Control-Request-Method", "POST"}});
+  auto good_preflight = c.Options(
+      "/v1/grammars", {{"Origin", "https://ui.example"}, {"Access-Control-Request-Method", "POST"}});
   ASSERT_TRUE(good_preflight);
   EXPECT_EQ(good_preflight->status, 204);
-  EXPECT_NE(good_preflight->get_header_value("Access-Control-Allow-Headers").find("Authorization"), std::string::npos);
+  EXPECT_NE(good_preflight->get_header_value("Access-Control-Allow-Headers").find("Authorization"),
+            std::string::npos);
   EXPECT_EQ(server.terminate(), 0);
   EXPECT_EQ(server.log().find(token), std::string::npos) << "the token leaked into the log";
   EXPECT_NE(server.log().find("<redacted>"), std::string::npos);
@@ -829,12 +845,20 @@ TEST(ServeAuthTest, AuthReadsAndTokenFile) {
 // derivation misses, so the search only ends at the deadline.
 json slow_request(int deadline_ms) {
   json r;
-  r["grammar"] = {{"name", "busy"}, {"start", {"S"}},
-                  {"rules", {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}};
-  r["library"] = {{"name", "wide"}, {"dims", {"x"}},
-                  {"primitives", {{"step", {{"type", "promp"}, {"basis", {{"n", 2}, {"overlap", 0.7}}},
-                                            {"mean", {0.0, 0.0}}, {"cov", {{1.0, 0.0}, {0.0, 1.0}}},
-                                            {"noise", 1e-6}}}}}};
+  r["grammar"] = {
+      {"name", "busy"},
+      {"start", {"S"}},
+      {"rules",
+       {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}};
+  r["library"] = {{"name", "wide"},
+                  {"dims", {"x"}},
+                  {"primitives",
+                   {{"step",
+                     {{"type", "promp"},
+                      {"basis", {{"n", 2}, {"overlap", 0.7}}},
+                      {"mean", {0.0, 0.0}},
+                      {"cov", {{1.0, 0.0}, {0.0, 1.0}}},
+                      {"noise", 1e-6}}}}}};
   r["transition"] = {{"x", 0.0}};
   r["viapoints"] = {{{"point", {{"x", 50.0}}}, {"label", "unreachable"}}};
   r["options"] = {{"deadline_ms", deadline_ms}, {"max_evaluations", 1000000000}, {"max_depth", 40}};
@@ -894,7 +918,8 @@ TEST(ServePoolTest, TheServersDeadlineCapsARequestsOwn) {
   ASSERT_EQ(waited->status, 201) << waited->body;
   const json answer = json::parse(waited->body);
   EXPECT_EQ(answer["status"], "budget_exhausted") << waited->body;
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5)) << "the 20 s the request asked for";
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5))
+      << "the 20 s the request asked for";
 
   json async = slow_request(20000);
   async["wait"] = false;
@@ -921,10 +946,11 @@ TEST(ServePoolTest, AnEvaluationIsCancelledWhenItsClientGoesAway) {
   const auto body = slow_request(20000).dump();
   const auto start = std::chrono::steady_clock::now();
   // The client sends the request and hangs up after 300 ms, long before the 20 s deadline.
-  raw_exchange(server.port(),
-               "POST /v1/sequences HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
-                   std::to_string(body.size()) + "\r\n\r\n" + body,
-               std::chrono::milliseconds(300));
+  raw_exchange(
+      server.port(),
+      "POST /v1/sequences HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+          std::to_string(body.size()) + "\r\n\r\n" + body,
+      std::chrono::milliseconds(300));
   httplib::Client c("127.0.0.1", server.port());
   const std::string cancelled = "mpseq_evaluations_total{kind=\"sequence\",outcome=\"cancelled\"} 1";
   bool seen = false;
