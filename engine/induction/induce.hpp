@@ -26,7 +26,7 @@ struct InductionOptions {
   ScoreOptions score{};
   SearchKind search = SearchKind::beam_then_mcmc;
   std::size_t beam_width = 3;          // grammars kept per level
-  std::size_t expansions = 6;          // candidates per kept grammar scored with EM, per level
+  std::size_t expansions = 3;          // chunks, and as many merges, of each kept grammar scored with EM per level
   std::size_t patience = 4;            // beam levels without a better grammar before it stops
   std::size_t mcmc_steps = 200;        // Metropolis–Hastings proposals after (or instead of) the beam
   std::size_t mcmc_patience = 100;     // proposals without a better grammar before MCMC stops
