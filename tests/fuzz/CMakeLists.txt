@@ -11,7 +11,7 @@ target_link_libraries(mpseq_fuzz_support PUBLIC mpseq_api)
 target_include_directories(mpseq_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(MPSEQ_FUZZ_TARGETS fuzz_grammar_notation fuzz_nltk_import fuzz_grammar_json fuzz_library_json
-                       fuzz_demonstrations_json fuzz_evaluation)
+                       fuzz_demonstrations_json fuzz_evaluation fuzz_induction)
 # Targets whose code under test has not landed yet are skipped, so the build never breaks on them.
 if(EXISTS ${PROJECT_SOURCE_DIR}/api/sequence_handler.hpp)
   list(APPEND MPSEQ_FUZZ_TARGETS fuzz_sequence_request)
