@@ -1,5 +1,5 @@
 #pragma once
-// JSON <-> grammars (API.md "Grammar"), loading a grammar document in any of its three forms, and
+// JSON <-> grammars (docs/api.md § Grammars), loading a grammar document in any of its three forms, and
 // derivation trees as JSON. The only place grammar engine types meet nlohmann::json.
 #include <memory>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// JSON <-> primitive libraries (API.md "Library", "Point", trajectories). Validation reports every
-// problem with the JSON pointer of the field at fault.
+// JSON <-> primitive libraries (docs/primitives.md § The library JSON form, § Points; trajectories).
+// Validation reports every problem with the JSON pointer of the field at fault.
 #include <memory>
 #include <string>
 #include <vector>

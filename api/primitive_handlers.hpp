@@ -1,6 +1,7 @@
 #pragma once
-// Operations on movement primitives (API.md "Condition" and "Demonstrations"), shared by the CLI
-// (`mpseq condition`, `mpseq learn`) and the HTTP routes.
+// Operations on movement primitives (docs/api.md § POST /v1/libraries/{id}/primitives/{name}/condition
+// and § POST /v1/libraries/learn), shared by the CLI (`mpseq condition`, `mpseq learn`) and the HTTP
+// routes.
 #include "api/handler.hpp"
 #include "engine/primitives/library.hpp"
 
@@ -18,8 +19,8 @@ inline constexpr int kDefaultTrajectorySamples = 50;
 // "weights": {"mean", "cov"} (ProMP) or "primitive": {..} (DMP, its library form), "trajectory"}.
 Response handle_condition(const primitives::Library& library, const Request& request);
 
-// POST /v1/libraries/learn. Body API.md Demonstrations plus "type": "promp" (default) | "dmp";
-// query "type" and "n" override the body. The answer is one primitive in library form.
+// POST /v1/libraries/learn (body: docs/api.md § POST /v1/libraries/learn), "type": "promp" (default)
+// or "dmp"; query "type" and "n" override the body. The answer is one primitive in library form.
 Response handle_learn(const Request& request);
 
 }  // namespace mpseq::api

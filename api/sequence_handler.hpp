@@ -1,7 +1,8 @@
 #pragma once
-// `mpseq sequence` and POST /v1/sequences: a sequencing request in, the API.md Sequence response
-// out (without "id", which the transport adds with its Location). Malformed requests are 422
-// problem+json with a JSON pointer per bad field; unsolvable ones are 200 results saying why.
+// `mpseq sequence` and POST /v1/sequences: a sequencing request in, the sequence response of
+// docs/api.md § POST /v1/sequences out (without "id", which the transport adds with its Location).
+// Malformed requests are 422 problem+json with a JSON pointer per bad field; unsolvable ones are 200
+// results saying why.
 #include <nlohmann/json.hpp>
 
 #include "api/handler.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// JSON -> sequencing requests (API.md "Sequence request"); results are written by
+// JSON -> sequencing requests (docs/api.md § POST /v1/sequences); results are written by
 // api/sequence_result_text.hpp.
 // The grammar and library are an id or name resolved through the catalog, or given inline (the
 // grammar as JSON or as a notation string, the library as JSON). Every bad field is a located problem.

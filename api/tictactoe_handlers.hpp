@@ -1,5 +1,5 @@
 #pragma once
-// The paper's experiment over HTTP (API.md "Tic-tac-toe"):
+// The paper's experiment over HTTP (docs/api.md § Tic-tac-toe):
 //   GET  /v1/tictactoe/layout  the fields, the robot's stones and the home pose, each labelled
 //   POST /v1/tictactoe/move    {"board": "X.O......", "seed": 1, "stones": ["2", "3", "4"]}
 //                              -> {"field", "stone", "board", "outcome", "stones", "sequence"}

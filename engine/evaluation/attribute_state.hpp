@@ -1,6 +1,6 @@
 #pragma once
-// The attribute values threaded through a derivation (DESIGN.md § Evaluation): the transition
-// point and how much of the via-point and target lists has been consumed. Lists are only ever
+// The attribute values threaded through a derivation (docs/evaluation.md § The attribute state): the
+// transition point and how much of the via-point and target lists has been consumed. Lists are only ever
 // consumed from the front, so counts stand in for the remaining lists and copying a state is cheap.
 #include <cstdint>
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// What a sequencing request asks (API.md "Sequence request"), in engine terms: the attribute values
+// What a sequencing request asks (docs/api.md § POST /v1/sequences), in engine terms: the attribute values
 // the start symbol begins with, the mode, the seed and the bounds.
 #include <atomic>
 #include <cstdint>

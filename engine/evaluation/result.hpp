@@ -1,5 +1,5 @@
 #pragma once
-// What an evaluation answers (API.md "Sequence response"), in engine terms: the sequences with
+// What an evaluation answers (docs/api.md § POST /v1/sequences), in engine terms: the sequences with
 // their steps and parse trees, or why there is none.
 #include <cstdint>
 #include <memory>

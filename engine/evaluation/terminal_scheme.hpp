@@ -1,8 +1,9 @@
 #pragma once
-// The paper's terminal scheme (10), in DESIGN.md's order, each step on the primitive as conditioned
-// by the step before: assert the transition reachable at phase 0 and condition on it; for each
-// keyword assert a target is left and reachable at its most likely phase, condition, consume; pass
-// the first via-point if reachable; the endpoint becomes the transition.
+// The paper's terminal scheme (10), in the order of docs/evaluation.md § The terminal scheme (10),
+// each step on the primitive as conditioned by the step before: assert the transition reachable at
+// phase 0 and condition on it; for each keyword assert a target is left and reachable at its most
+// likely phase, condition, consume; pass the first via-point if reachable; the endpoint becomes the
+// transition.
 #include <cstdint>
 #include <optional>
 #include <string>

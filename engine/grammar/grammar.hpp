@@ -1,5 +1,5 @@
 #pragma once
-// The PCFG model (DESIGN.md § Grammar). A GrammarSpec is what a user wrote, in order, with the
+// The PCFG model (docs/api.md § Grammars). A GrammarSpec is what a user wrote, in order, with the
 // places it came from; a Grammar is the immutable, indexed form built from a valid spec and
 // shared read-only between threads.
 #include <cstdint>

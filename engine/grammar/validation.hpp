@@ -1,5 +1,5 @@
 #pragma once
-// Validation of a grammar spec (DESIGN.md § Grammar): every problem in one pass, each at the place
+// Validation of a grammar spec (docs/api.md § Grammars): every problem in one pass, each at the place
 // the spec came from (line:column for text, a JSON pointer for JSON), in words a person understands.
 // The library check is separate: evaluation::check_compatibility(grammar, library).
 #include <vector>

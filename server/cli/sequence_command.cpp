@@ -67,7 +67,8 @@ void add_sequence(CLI::App& app, int& status) {
       "sequence", "sequence primitives for a task with an attribute grammar; print the result");
   cmd->add_option("--grammar", args->grammar, "grammar file (the text notation or JSON); else the request's");
   cmd->add_option("--library", args->library, "primitive library JSON file; else the request's");
-  cmd->add_option("--request", args->request, "sequence request JSON file (API.md)")->required();
+  cmd->add_option("--request", args->request, "sequence request JSON file (docs/api.md § POST /v1/sequences)")
+      ->required();
   cmd->callback([args, &status] { status = run_sequence(*args); });
 }
 

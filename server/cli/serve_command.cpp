@@ -9,7 +9,8 @@ namespace mpseq::cli {
 
 void add_serve(CLI::App& app, int& status) {
   auto config = std::make_shared<server::ServerConfig>();
-  auto* command = app.add_subcommand("serve", "the HTTP service (API.md), with the SQLite store in --data-dir");
+  auto* command =
+      app.add_subcommand("serve", "the HTTP service (docs/api.md), with the SQLite store in --data-dir");
   server::add_serve_options(*command, *config);
   command->callback([config, &status] { status = server::serve(*config); });
 }

@@ -1,6 +1,7 @@
 // Sample mode draws sequences with the PCFG's probabilities; with unproducible alternatives, with
-// the probabilities renormalised over the producible ones (DESIGN.md: a weighted draw without
-// replacement restricted to the producible rules is again one). χ² against independent expectations.
+// the probabilities renormalised over the producible ones (docs/evaluation.md § Alternatives: a
+// weighted draw without replacement restricted to the producible rules is again one). χ² against
+// independent expectations.
 #include <gtest/gtest.h>
 
 #include <map>

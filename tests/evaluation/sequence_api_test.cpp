@@ -1,4 +1,4 @@
-// The sequence handler end to end in-process: API.md's request and response shapes, located 422s
+// The sequence handler end to end in-process: docs/api.md's request and response shapes, located 422s
 // for every bad field, unsolvable requests as 200 results, byte-identical output for a seed.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The condition and learn handlers: answers in API.md's shape and every bad field located.
+// The condition and learn handlers: answers in docs/api.md's shape and every bad field located.
 #include <cmath>
 
 #include <gtest/gtest.h>

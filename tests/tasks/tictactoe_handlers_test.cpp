@@ -1,4 +1,4 @@
-// GET /v1/tictactoe/layout and POST /v1/tictactoe/move, in-process: the answers of API.md, the
+// GET /v1/tictactoe/layout and POST /v1/tictactoe/move, in-process: the answers of docs/api.md, the
 // sequence for the chosen stone and field, the fallback to the compiled-in example, and the 4xx
 // problems with their reasons.
 #include <functional>

@@ -1,4 +1,4 @@
-// The HTTP API of mpseq (API.md), as the UI uses it. Every call resolves to {status, body}; a
+// The HTTP API of mpseq (docs/api.md), as the UI uses it. Every call resolves to {status, body}; a
 // problem+json answer is a body like any other, so callers show its detail.
 async function call(method, url, body) {
   const init = {method, headers: {Accept: 'application/json'}};
