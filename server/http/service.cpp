@@ -483,7 +483,9 @@ HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m
   };
   if (!submit_job(job, result_key("induction", id), std::move(work), std::move(result), rid))
     return unavailable("the evaluation queue is full; retry shortly", rid);
-  auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", progress_json(*job)}});
+  // The job may already run (and have progress) by the time this answer is written: say which.
+  const char* state = job->state == Job::State::queued ? "queued" : "running";
+  auto response = plain_json(202, {{"id", id}, {"status", state}, {"progress", progress_json(*job)}});
   response.headers.emplace_back("Location", location);
   return response;
 }

@@ -186,8 +186,8 @@ try {
   const learn = watch(await context.newPage(), 'induce');
   await learn.goto(`${base}/induce.html`);
   await learn.waitForSelector('body[data-ready="true"]', {timeout: 20000});
-  const example = fs.readFileSync(path.join(root, 'examples/tictactoe/sequences.txt'), 'utf8');
-  check('learn: the demonstrations start as examples/tictactoe/sequences.txt',
+  const example = fs.readFileSync(path.join(root, 'examples/tictactoe/moves.sequences'), 'utf8');
+  check('learn: the demonstrations start as examples/tictactoe/moves.sequences',
     (await learn.locator('#demos').inputValue()) === example);
   const uploaded = 'a b c\na b b c\n';
   await learn.setInputFiles('#demo-file', {name: 'tiny.txt', mimeType: 'text/plain', buffer: Buffer.from(uploaded)});

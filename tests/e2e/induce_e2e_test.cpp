@@ -29,11 +29,11 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-// The demonstrated tic-tac-toe moves of examples/tictactoe/sequences.txt as the JSON request.
+// The demonstrated tic-tac-toe moves of examples/tictactoe/moves.sequences as the JSON request.
 json tictactoe_request() {
   json sequences = json::array();
   json terminals = json::object();
-  std::istringstream in(read_text(source_dir() + "/examples/tictactoe/sequences.txt"));
+  std::istringstream in(read_text(source_dir() + "/examples/tictactoe/moves.sequences"));
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream words(line);
@@ -69,6 +69,12 @@ json poll(httplib::Client& c, const std::string& url, std::vector<json>* seen = 
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return result;
+}
+
+TEST_F(InduceTest, PreloadingTheExampleLoadsEveryFileItShould) {
+  // The demonstrated moves sit beside the grammar and the library and are no grammar themselves.
+  EXPECT_EQ(server_->log().find("preload failed"), std::string::npos) << server_->log();
+  EXPECT_NE(server_->log().find("preloaded"), std::string::npos) << server_->log();
 }
 
 TEST_F(InduceTest, LearnStoreAndSequenceWithTheLearnedGrammar) {
@@ -214,12 +220,12 @@ Run run_cli(const std::string& arguments) {
 
 TEST(InduceCliTest, TheCommandLineLearnsTheSameGrammarAsTheService) {
   const auto examples = source_dir() + "/examples/tictactoe/";
-  const auto text = run_cli("induce --sequences " + examples + "sequences.txt --library " + examples +
+  const auto text = run_cli("induce --sequences " + examples + "moves.sequences --library " + examples +
                             "library.json --format text");
   EXPECT_EQ(text.status, 0) << text.output;
   EXPECT_NE(text.output.find("START -> PICK close PLACE open home (1.00)"), std::string::npos) << text.output;
   EXPECT_NE(text.output.find("@terminal pick_far keywords=stone"), std::string::npos) << text.output;
-  const auto as_json = run_cli("induce --sequences " + examples + "sequences.txt --seed 3");
+  const auto as_json = run_cli("induce --sequences " + examples + "moves.sequences --seed 3");
   ASSERT_EQ(as_json.status, 0) << as_json.output;
   const auto answer = json::parse(as_json.output, nullptr, false);
   ASSERT_TRUE(answer.is_object()) << as_json.output;

@@ -1,4 +1,4 @@
-// The tic-tac-toe demonstrations (a copy of examples/tictactoe/sequences.txt: the server serves only
+// The tic-tac-toe demonstrations (a copy of examples/tictactoe/moves.sequences: the server serves only
 // server/web/), the "Learn a grammar" page's starting text.
 export const TICTACTOE_DEMONSTRATIONS = `# Demonstrated tic-tac-toe moves (one per line): the robot picks a stone near or far, places it on
 # the left or right half of the board and returns home. 'mpseq induce' learns the paper's grammar (4)

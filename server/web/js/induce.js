@@ -153,7 +153,7 @@ async function main() {
   $('demo-file').addEventListener('change', loadFile);
   $('use-example').addEventListener('click', () => {
     $('demos').value = TICTACTOE_DEMONSTRATIONS;
-    $('file-message').textContent = 'the tic-tac-toe demonstrations (examples/tictactoe/sequences.txt)';
+    $('file-message').textContent = 'the tic-tac-toe demonstrations (examples/tictactoe/moves.sequences)';
   });
   const libraries = await listAll('/v1/libraries');
   for (const item of libraries.items)
