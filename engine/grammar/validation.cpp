@@ -34,20 +34,33 @@ std::string join_quoted(const std::vector<std::string>& names, std::size_t max_s
   return out;
 }
 
+// The rules by left-hand side, with the nonterminals numbered (in order of their first rule) so
+// the fixed points below run over vectors, not over names.
 struct Index {
   std::vector<std::string> lhs_order;  // nonterminals by first rule
-  std::unordered_map<std::string, std::vector<std::size_t>> rules_of;
   std::unordered_set<std::string> used_in_rhs;
+  std::unordered_map<std::string, std::size_t> id_of;      // nonterminal -> its place in lhs_order
+  std::vector<std::vector<std::size_t>> rules_of_id;       // by id, rules as written
+  std::vector<std::size_t> lhs_id;                         // by rule
+  std::vector<std::vector<std::size_t>> rhs_nonterminals;  // by rule: the ids on its right, in order
 
   explicit Index(const GrammarSpec& spec) {
     for (std::size_t r = 0; r < spec.rules.size(); ++r) {
-      auto [it, fresh] = rules_of.try_emplace(spec.rules[r].lhs);
-      if (fresh) lhs_order.push_back(spec.rules[r].lhs);
-      it->second.push_back(r);
+      auto [it, fresh] = id_of.try_emplace(spec.rules[r].lhs, lhs_order.size());
+      if (fresh) {
+        lhs_order.push_back(spec.rules[r].lhs);
+        rules_of_id.emplace_back();
+      }
+      lhs_id.push_back(it->second);
+      rules_of_id[it->second].push_back(r);
       for (const auto& s : spec.rules[r].rhs) used_in_rhs.insert(s);
     }
+    rhs_nonterminals.resize(spec.rules.size());
+    for (std::size_t r = 0; r < spec.rules.size(); ++r)
+      for (const auto& s : spec.rules[r].rhs)
+        if (auto found = id_of.find(s); found != id_of.end()) rhs_nonterminals[r].push_back(found->second);
   }
-  bool has_rules(const std::string& s) const { return rules_of.count(s) != 0; }
+  bool has_rules(const std::string& s) const { return id_of.count(s) != 0; }
 };
 
 bool usable_probability(double p) {
@@ -55,26 +68,23 @@ bool usable_probability(double p) {
 }
 
 // Termination probabilities q_A = Σ_r p_r Π_{B ∈ rhs(r)} q_B: the least fixed point, reached by
-// iterating from 0. Below 1 means a derivation from A runs forever with probability 1 − q_A.
-// Nothing when the iteration has not settled (near-critical grammars converge slowly, and those
-// end with probability 1).
-std::optional<std::unordered_map<std::string, double>> termination_probabilities(const GrammarSpec& spec,
-                                                                                 const Index& index) {
-  std::unordered_map<std::string, double> q;
-  for (const auto& a : index.lhs_order) q[a] = 0.0;
+// iterating from 0 (by nonterminal id; terminals count 1). Below 1 means a derivation from A runs
+// forever with probability 1 − q_A. Nothing when the iteration has not settled (near-critical
+// grammars converge slowly, and those end with probability 1).
+std::optional<std::vector<double>> termination_probabilities(const GrammarSpec& spec, const Index& index) {
+  std::vector<double> q(index.lhs_order.size(), 0.0);
   std::size_t size = 1;
   for (const auto& rule : spec.rules) size += rule.rhs.size() + 1;
   const std::size_t iterations = std::clamp<std::size_t>(20'000'000 / size, 50, 5000);
   for (std::size_t it = 0; it < iterations; ++it) {
     double change = 0.0;
-    for (const auto& a : index.lhs_order) {
+    for (std::size_t a = 0; a < q.size(); ++a) {
       double total = 0.0;
-      for (std::size_t r : index.rules_of.at(a)) {
+      for (std::size_t r : index.rules_of_id[a]) {
         const auto& rule = spec.rules[r];
         if (!usable_probability(rule.p)) continue;
         double prod = rule.p;
-        for (const auto& s : rule.rhs)
-          if (auto found = q.find(s); found != q.end()) prod *= found->second;
+        for (std::size_t b : index.rhs_nonterminals[r]) prod *= q[b];
         total += prod;
       }
       total = std::min(total, 1.0);
@@ -84,6 +94,37 @@ std::optional<std::unordered_map<std::string, double>> termination_probabilities
     if (change < 1e-12) return q;
   }
   return std::nullopt;
+}
+
+// Productive nonterminals: those with a rule (of probability above 0) whose right side holds only
+// terminals and productive nonterminals. Each rule counts its nonterminals not yet known to be
+// productive; a nonterminal found productive lowers the count of every rule using it, once.
+std::vector<char> productive_nonterminals(const GrammarSpec& spec, const Index& index) {
+  std::vector<char> productive(index.lhs_order.size(), 0);
+  std::vector<std::size_t> missing(spec.rules.size(), 0);
+  std::vector<std::vector<std::size_t>> used_by(index.lhs_order.size());
+  std::vector<std::size_t> found;
+  auto mark = [&](std::size_t a) {
+    if (!productive[a]) {
+      productive[a] = 1;
+      found.push_back(a);
+    }
+  };
+  for (std::size_t r = 0; r < spec.rules.size(); ++r) {
+    const auto& rule = spec.rules[r];
+    // Rules of probability 0 never apply; invalid probabilities are reported already.
+    if (rule.p == 0.0 || rule.rhs.empty()) continue;
+    missing[r] = index.rhs_nonterminals[r].size();
+    for (std::size_t b : index.rhs_nonterminals[r]) used_by[b].push_back(r);
+    if (missing[r] == 0) mark(index.lhs_id[r]);
+  }
+  while (!found.empty()) {
+    const std::size_t b = found.back();
+    found.pop_back();
+    for (std::size_t r : used_by[b])
+      if (--missing[r] == 0) mark(index.lhs_id[r]);
+  }
+  return productive;
 }
 
 }  // namespace
@@ -142,8 +183,9 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
   }
 
   // Each nonterminal's rules together.
-  for (const auto& a : index.lhs_order) {
-    const auto& rules = index.rules_of.at(a);
+  for (std::size_t id = 0; id < index.lhs_order.size(); ++id) {
+    const std::string& a = index.lhs_order[id];
+    const auto& rules = index.rules_of_id[id];
     double sum = 0.0;
     bool all_finite = true;
     for (std::size_t r : rules) {
@@ -193,58 +235,44 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
 
   // Reachability from the start symbols, over every rule.
   {
-    std::unordered_set<std::string> reached;
-    std::vector<std::string> todo;
+    std::vector<char> reached(index.lhs_order.size(), 0);
+    std::vector<std::size_t> todo;
     for (const auto& s : start)
-      if (index.has_rules(s) && reached.insert(s).second) todo.push_back(s);
+      if (auto id = index.id_of.find(s); id != index.id_of.end() && !reached[id->second]) {
+        reached[id->second] = 1;
+        todo.push_back(id->second);
+      }
     while (!todo.empty()) {
-      const std::string a = todo.back();
+      const std::size_t a = todo.back();
       todo.pop_back();
-      for (std::size_t r : index.rules_of.at(a))
-        for (const auto& s : spec.rules[r].rhs)
-          if (index.has_rules(s) && reached.insert(s).second) todo.push_back(s);
+      for (std::size_t r : index.rules_of_id[a])
+        for (std::size_t b : index.rhs_nonterminals[r])
+          if (!reached[b]) {
+            reached[b] = 1;
+            todo.push_back(b);
+          }
     }
     bool start_defined = std::any_of(start.begin(), start.end(), [&](auto& s) { return index.has_rules(s); });
     if (start_defined)
-      for (const auto& a : index.lhs_order)
-        if (!reached.count(a))
-          advisory(spec.rules[index.rules_of.at(a).front()].where,
-                   "nonterminal " + quoted(a) + " is unreachable from the start symbol" +
+      for (std::size_t a = 0; a < index.lhs_order.size(); ++a)
+        if (!reached[a])
+          advisory(spec.rules[index.rules_of_id[a].front()].where,
+                   "nonterminal " + quoted(index.lhs_order[a]) + " is unreachable from the start symbol" +
                        (start.size() == 1 ? " " : "s ") + join_quoted(start));
   }
 
   // Productivity: a nonterminal is productive when one of its rules (with probability > 0) has only
   // terminals and productive nonterminals on its right. The rest derive no finite sentence.
-  std::unordered_set<std::string> productive;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const auto& a : index.lhs_order) {
-      if (productive.count(a)) continue;
-      for (std::size_t r : index.rules_of.at(a)) {
-        const auto& rule = spec.rules[r];
-        // Rules of probability 0 never apply; invalid probabilities are reported already.
-        if (rule.p == 0.0 || rule.rhs.empty()) continue;
-        bool ok = std::all_of(rule.rhs.begin(), rule.rhs.end(), [&](const std::string& s) {
-          return !index.has_rules(s) || productive.count(s);
-        });
-        if (ok) {
-          productive.insert(a);
-          changed = true;
-          break;
-        }
-      }
-    }
-  }
-  for (const auto& a : index.lhs_order) {
-    if (productive.count(a)) continue;
+  const std::vector<char> productive = productive_nonterminals(spec, index);
+  for (std::size_t a = 0; a < index.lhs_order.size(); ++a) {
+    if (productive[a]) continue;
     std::vector<std::string> culprits;
-    for (std::size_t r : index.rules_of.at(a))
-      for (const auto& s : spec.rules[r].rhs)
-        if (index.has_rules(s) && !productive.count(s) &&
-            std::find(culprits.begin(), culprits.end(), s) == culprits.end())
-          culprits.push_back(s);
-    blocking(spec.rules[index.rules_of.at(a).front()].where,
-             "nonterminal " + quoted(a) +
+    std::unordered_set<std::size_t> listed;
+    for (std::size_t r : index.rules_of_id[a])
+      for (std::size_t b : index.rhs_nonterminals[r])
+        if (!productive[b] && listed.insert(b).second) culprits.push_back(index.lhs_order[b]);
+    blocking(spec.rules[index.rules_of_id[a].front()].where,
+             "nonterminal " + quoted(index.lhs_order[a]) +
                  " derives no finite sentence: every rule with probability above 0 uses " +
                  (culprits.empty() ? std::string("no terminal-only path")
                                    : "a nonterminal that never finishes (" + join_quoted(culprits) + ")"));
@@ -257,11 +285,13 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
   if (sound) {
     const auto q = termination_probabilities(spec, index);
     for (const auto& s : q ? start : std::vector<std::string>{}) {
-      auto it = q->find(s);
-      if (it != q->end() && it->second < 0.99)
-        advisory(spec.where_start.empty() ? spec.rules[index.rules_of.at(s).front()].where : spec.where_start,
+      auto id = index.id_of.find(s);
+      if (id != index.id_of.end() && (*q)[id->second] < 0.99)
+        advisory(spec.where_start.empty() ? spec.rules[index.rules_of_id[id->second].front()].where
+                                          : spec.where_start,
                  "a derivation from start symbol " + quoted(s) + " ends only with probability " +
-                     number(it->second) + ": recursive rules are too likely, so most samples never finish");
+                     number((*q)[id->second]) +
+                     ": recursive rules are too likely, so most samples never finish");
     }
   }
   return out;
