@@ -56,7 +56,7 @@ class NltkReader {
     skip_space();
     return pos_ >= text_.size() || text_[pos_] == '#';
   }
-  std::string here() const { return location(*line_, pos_); }
+  std::string here() const { return locate_(pos_); }
   std::string what() const {
     return pos_ >= text_.size() ? std::string("the end of the line") : "'" + character_at(text_, pos_) + "'";
   }
@@ -70,12 +70,12 @@ class NltkReader {
       fail(here(), "expected " + std::string(what_for) + " here, found " + what() +
                        " (nonterminals use letters, digits, '_', '.' and '-')");
     std::string_view n = text_.substr(start, pos_ - start);
-    if (n.size() > limits::kMaxNameBytes) fail(location(*line_, start), "name longer than 128 bytes");
+    if (n.size() > limits::kMaxNameBytes) fail(locate_(start), "name longer than 128 bytes");
     return std::string(n);
   }
 
   void read_line(const SourceLine& line) {
-    line_ = &line;
+    locate_ = LineLocator(line);
     text_ = line.text;
     pos_ = 0;
     if (at_end()) return;
@@ -183,7 +183,7 @@ class NltkReader {
   std::vector<Problem> problems_;
   std::map<std::string, std::string> bare_, quoted_;
   std::set<std::string> lhs_seen_;
-  const SourceLine* line_ = nullptr;
+  mutable LineLocator locate_;
   std::string_view text_;
   std::size_t pos_ = 0;
   bool limit_hit_ = false;

@@ -22,7 +22,7 @@ constexpr std::string_view kUnicodeArrow = "\xE2\x86\x92";  // →
 // One line of notation, read left to right; every failure becomes a located problem.
 class LineReader {
  public:
-  explicit LineReader(const SourceLine& line) : line_(line), text_(line.text) {
+  explicit LineReader(const SourceLine& line) : text_(line.text), locate_(line) {
     // Comments: nothing in the notation is quoted, so '#' always starts one.
     if (auto hash = text_.find('#'); hash != std::string_view::npos) text_ = text_.substr(0, hash);
   }
@@ -36,7 +36,7 @@ class LineReader {
   }
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   std::size_t pos() const { return pos_; }
-  std::string where(std::size_t at) const { return location(line_, at); }
+  std::string where(std::size_t at) const { return locate_(at); }
   std::string where() const { return where(pos_); }
   std::string what_is_here() const {
     return pos_ >= text_.size() ? std::string("the end of the line") : "'" + character_at(text_, pos_) + "'";
@@ -88,9 +88,9 @@ class LineReader {
 
  private:
   char peek_at(std::size_t i) const { return i < text_.size() ? text_[i] : '\0'; }
-  const SourceLine& line_;
   std::string_view text_;
   std::size_t pos_ = 0;
+  mutable LineLocator locate_;
 };
 
 struct Failure {};

@@ -1,5 +1,6 @@
 #include "engine/grammar/text_source.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 
@@ -41,6 +42,18 @@ std::string location(const SourceLine& line, std::size_t byte_offset) {
   for (std::size_t i = 0; i < byte_offset && i < line.text.size(); ++i)
     if ((static_cast<unsigned char>(line.text[i]) & 0xC0) != 0x80) ++column;
   return std::to_string(line.number) + ":" + std::to_string(column);
+}
+
+std::string LineLocator::operator()(std::size_t byte_offset) {
+  const std::size_t target = std::min(byte_offset, text_.size());
+  const auto starts_character = [&](std::size_t i) {
+    return (static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80;
+  };
+  for (; offset_ < target; ++offset_)
+    if (starts_character(offset_)) ++column_;
+  for (; offset_ > target; --offset_)
+    if (starts_character(offset_ - 1)) --column_;
+  return std::to_string(number_) + ":" + std::to_string(column_);
 }
 
 std::string character_at(std::string_view text, std::size_t byte_offset) {
