@@ -2,10 +2,13 @@
 #define VALIJSON_USE_EXCEPTIONS 1
 #include "api/schema_validation.hpp"
 
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <utility>
 
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
@@ -77,36 +80,235 @@ std::string to_pointer(const std::vector<std::string>& context) {
   return pointer;
 }
 
+// ---- Locating the problems of a document the schema refuses, within bounds.
+//
+// valijson collecting errors (ValidationResults) checks every value and keeps every error, two or
+// three for each wrong member, each with its path: 8 MiB of {"rules": [{}, {}, ...]} took 12 s and
+// GBs to answer. So a document is first checked without collecting (valijson then stops at the
+// first failure), and only a refused one is walked again, collecting, through CountingAdapter: the
+// nlohmann adapter, with array and object iterators that count their steps and look at the errors
+// found so far. The walk stops once kMaxProblems distinct problems are found: they are the first
+// ones in valijson's order, so the answer is the one the whole walk would give. It also stops after
+// kLocateSteps steps, as the errors of oneOf branches are kept apart until the branches are done;
+// the problems found by then are still the first ones, maybe fewer, or none if the first lies
+// further on (a refusal without a place).
+
+constexpr std::size_t kMaxProblems = 100;
+constexpr std::size_t kLocateSteps = 100000;
+
+struct LocateBudget {
+  const valijson::ValidationResults* results = nullptr;
+  std::size_t steps_left = kLocateSteps;
+  std::size_t examined = 0;        // errors of results already counted
+  std::set<std::string> distinct;  // their pointer and description
+};
+thread_local LocateBudget* locate_budget = nullptr;
+struct LocatedEnough {};  // not a std::exception: validate_against_schema tells it apart
+
+std::string problem_key(const valijson::ValidationResults::Error& error) {
+  return to_pointer(error.context) + "\n" + error.description;
+}
+
+void step() {
+  LocateBudget* budget = locate_budget;
+  if (!budget) return;
+  if (budget->steps_left == 0) throw LocatedEnough{};
+  --budget->steps_left;
+  for (const std::size_t n = budget->results->numErrors(); budget->examined < n; ++budget->examined)
+    budget->distinct.insert(
+        problem_key(*std::next(budget->results->begin(), static_cast<std::ptrdiff_t>(budget->examined))));
+  if (budget->distinct.size() >= kMaxProblems) throw LocatedEnough{};
+}
+
+class CountingAdapter;
+using CountingMember = std::pair<std::string, CountingAdapter>;
+
+class CountingArrayIterator {
+ public:
+  using iterator_category = std::bidirectional_iterator_tag;
+  using value_type = CountingAdapter;
+  using difference_type = std::ptrdiff_t;
+  using pointer = CountingAdapter*;
+  using reference = CountingAdapter&;
+
+  explicit CountingArrayIterator(nlohmann::json::const_iterator it) : it_(it) {}
+  CountingAdapter operator*() const;
+  valijson::adapters::DerefProxy<CountingAdapter> operator->() const;
+  bool operator==(const CountingArrayIterator& other) const { return it_ == other.it_; }
+  bool operator!=(const CountingArrayIterator& other) const { return it_ != other.it_; }
+  const CountingArrayIterator& operator++() {
+    step();
+    ++it_;
+    return *this;
+  }
+  CountingArrayIterator operator++(int) {
+    CountingArrayIterator before = *this;
+    ++*this;
+    return before;
+  }
+  const CountingArrayIterator& operator--() {
+    --it_;
+    return *this;
+  }
+  void advance(std::ptrdiff_t n) { it_ += n; }
+
+ private:
+  nlohmann::json::const_iterator it_;
+};
+
+class CountingObjectIterator {
+ public:
+  using iterator_category = std::bidirectional_iterator_tag;
+  using value_type = CountingMember;
+  using difference_type = std::ptrdiff_t;
+  using pointer = CountingMember*;
+  using reference = CountingMember&;
+
+  explicit CountingObjectIterator(nlohmann::json::const_iterator it) : it_(it) {}
+  CountingMember operator*() const;
+  valijson::adapters::DerefProxy<CountingMember> operator->() const;
+  bool operator==(const CountingObjectIterator& other) const { return it_ == other.it_; }
+  bool operator!=(const CountingObjectIterator& other) const { return it_ != other.it_; }
+  const CountingObjectIterator& operator++() {
+    step();
+    ++it_;
+    return *this;
+  }
+  CountingObjectIterator operator++(int) {
+    CountingObjectIterator before = *this;
+    ++*this;
+    return before;
+  }
+  const CountingObjectIterator& operator--() {
+    --it_;
+    return *this;
+  }
+
+ private:
+  nlohmann::json::const_iterator it_;
+};
+
+const nlohmann::json& empty_array() {
+  static const nlohmann::json array = nlohmann::json::array();
+  return array;
+}
+const nlohmann::json& empty_object() {
+  static const nlohmann::json object = nlohmann::json::object();
+  return object;
+}
+
+class CountingArray {
+ public:
+  using const_iterator = CountingArrayIterator;
+  using iterator = CountingArrayIterator;
+  CountingArray() : value_(&empty_array()) {}
+  explicit CountingArray(const nlohmann::json* value) : value_(value) {}
+  CountingArrayIterator begin() const { return CountingArrayIterator(value_->cbegin()); }
+  CountingArrayIterator end() const { return CountingArrayIterator(value_->cend()); }
+  std::size_t size() const { return value_->size(); }
+
+ private:
+  const nlohmann::json* value_;
+};
+
+class CountingObject {
+ public:
+  using const_iterator = CountingObjectIterator;
+  using iterator = CountingObjectIterator;
+  CountingObject() : value_(&empty_object()) {}
+  explicit CountingObject(const nlohmann::json* value) : value_(value) {}
+  CountingObjectIterator begin() const { return CountingObjectIterator(value_->cbegin()); }
+  CountingObjectIterator end() const { return CountingObjectIterator(value_->cend()); }
+  CountingObjectIterator find(const std::string& name) const {
+    return CountingObjectIterator(value_->find(name));
+  }
+  std::size_t size() const { return value_->size(); }
+
+ private:
+  const nlohmann::json* value_;
+};
+
+// nlohmann's value wrapper, with arrays and objects that count.
+class CountingValue : public valijson::adapters::NlohmannJsonValue {
+ public:
+  CountingValue() : NlohmannJsonValue(empty_object()), value_(&empty_object()) {}
+  explicit CountingValue(const nlohmann::json* value) : NlohmannJsonValue(*value), value_(value) {}
+  opt::optional<CountingArray> getArrayOptional() const {
+    if (value_->is_array()) return opt::make_optional(CountingArray(value_));
+    return {};
+  }
+  opt::optional<CountingObject> getObjectOptional() const {
+    if (value_->is_object()) return opt::make_optional(CountingObject(value_));
+    return {};
+  }
+
+ private:
+  const nlohmann::json* value_;
+};
+
+class CountingAdapter
+    : public valijson::adapters::BasicAdapter<CountingAdapter, CountingArray, CountingMember, CountingObject,
+                                              CountingValue> {
+ public:
+  CountingAdapter() = default;
+  explicit CountingAdapter(const nlohmann::json* value) : BasicAdapter(CountingValue(value)) {}
+};
+
+CountingAdapter CountingArrayIterator::operator*() const {
+  return CountingAdapter(&*it_);
+}
+valijson::adapters::DerefProxy<CountingAdapter> CountingArrayIterator::operator->() const {
+  return valijson::adapters::DerefProxy<CountingAdapter>(**this);
+}
+CountingMember CountingObjectIterator::operator*() const {
+  return CountingMember(it_.key(), CountingAdapter(&it_.value()));
+}
+valijson::adapters::DerefProxy<CountingMember> CountingObjectIterator::operator->() const {
+  return valijson::adapters::DerefProxy<CountingMember>(**this);
+}
+
 }  // namespace
 
 Expected<void> validate_against_schema(std::string_view schema_file, const nlohmann::json& document) {
   auto schema = schema_for(schema_file);
   if (!schema) return schema.take_error();
   valijson::Validator validator(valijson::Validator::kStrongTypes);
-  valijson::ValidationResults results;
-  valijson::adapters::NlohmannJsonAdapter adapter(document);
-  bool ok = false;
   try {
-    ok = validator.validate(**schema, adapter, &results);
+    valijson::adapters::NlohmannJsonAdapter adapter(document);
+    if (validator.validate(**schema, adapter, nullptr)) return {};
   } catch (const std::exception&) {
     return Error{ErrorCode::internal, "schema validation failed unexpectedly", {}};
   }
-  if (ok) return {};
-  // valijson reports a failing oneOf/allOf parent after its children; keep the most specific
-  // message per place, and at most a bounded number, so a huge wrong body gives a readable answer.
-  std::vector<Problem> problems;
-  std::map<std::string, bool> seen;
-  valijson::ValidationResults::Error error;
-  constexpr std::size_t kMaxProblems = 100;
-  while (results.popError(error) && problems.size() < kMaxProblems) {
-    auto pointer = to_pointer(error.context);
-    if (seen.count(pointer + "\n" + error.description)) continue;
-    seen[pointer + "\n" + error.description] = true;
-    problems.push_back(Problem{pointer, error.description});
+  // Refused: where? (In bounded time: CountingAdapter.) valijson reports a failing oneOf/allOf
+  // parent after its children; keep the most specific message per place, and at most a bounded
+  // number, so a huge wrong body gives a readable answer.
+  valijson::ValidationResults results;
+  try {
+    LocateBudget budget;
+    budget.results = &results;
+    struct Counting {
+      explicit Counting(LocateBudget& b) { locate_budget = &b; }
+      ~Counting() { locate_budget = nullptr; }
+    } counting(budget);
+    validator.validate(**schema, CountingAdapter(&document), &results);
+  } catch (const LocatedEnough&) {
+    // the first problems are found (or the steps are spent): they are the answer
+  } catch (const std::exception&) {
+    return Error{ErrorCode::internal, "schema validation failed unexpectedly", {}};
   }
+  std::vector<Problem> problems;
+  std::set<std::string> seen;
+  valijson::ValidationResults::Error error;
+  while (results.popError(error) && problems.size() < kMaxProblems) {
+    if (!seen.insert(problem_key(error)).second) continue;
+    problems.push_back(Problem{to_pointer(error.context), error.description});
+  }
+  if (problems.empty())
+    problems.push_back(Problem{"", "the problem was not located within the first " +
+                                       std::to_string(kLocateSteps) + " values checked"});
   std::string summary = "the body does not match the schema " + std::string(schema_file);
-  if (!problems.empty())
-    summary += ": " + (problems.front().where.empty() ? "" : problems.front().where + ": ") + problems.front().message;
+  summary +=
+      ": " + (problems.front().where.empty() ? "" : problems.front().where + ": ") + problems.front().message;
   return Error{ErrorCode::invalid_input, std::move(summary), std::move(problems)};
 }
 
