@@ -84,10 +84,16 @@ Response handle_validate(std::string_view grammar_document, const primitives::Li
   GrammarFormat format = GrammarFormat::automatic;
   auto spec = read_grammar_spec(grammar_document, GrammarFormat::automatic, &format);
   if (!spec) return problem(spec.error());
-  std::vector<Problem> problems = grammar::validate(*spec);
+  // One pass of validation for both lists; the spec moves into the grammar, which keeps it.
+  std::vector<Problem> problems;
+  bool blocking = false;
+  for (auto& finding : grammar::find_problems(*spec)) {
+    blocking = blocking || finding.severity == grammar::Severity::blocking;
+    problems.push_back(std::move(finding.problem));
+  }
   std::optional<grammar::Grammar> built;
-  if (grammar::blocking_problems(*spec).empty()) {
-    auto g = grammar::Grammar::build(*spec);
+  if (!blocking) {
+    auto g = grammar::Grammar::build(std::move(*spec));
     if (g) built.emplace(std::move(*g));
   }
   if (library && built) {
@@ -100,16 +106,17 @@ Response handle_validate(std::string_view grammar_document, const primitives::Li
                              : "the grammar has " + std::to_string(problems.size()) + " problems";
     return unprocessable(detail, problems, nullptr);
   }
+  const grammar::GrammarSpec& valid = built->spec();
   json out = {{"valid", true},
               {"format", to_string(format)},
               {"name", built->name()},
-              {"start", grammar::effective_start(*spec)},
+              {"start", grammar::effective_start(valid)},
               {"counts",
                {{"rules", built->rules().size()},
                 {"nonterminals", built->nonterminals().size()},
                 {"terminals", built->terminals().size()}}},
-              {"grammar", grammar_to_json(*spec)},
-              {"text", grammar_to_text(*spec)}};
+              {"grammar", grammar_to_json(valid)},
+              {"text", grammar_to_text(valid)}};
   if (library) out["library"] = library->name;
   return json_response(200, dump(out));
 }

@@ -39,12 +39,15 @@ Expected<StoredResource> finish(ResourceKind kind, std::string name, nlohmann::j
   return r;
 }
 
-Expected<StoredResource> build_grammar(std::string_view document) {
-  auto grammar = load_grammar(document);
+Expected<StoredResource> grammar_record(Expected<std::shared_ptr<const grammar::Grammar>> grammar) {
   if (!grammar) return grammar.take_error();
   auto record = finish(ResourceKind::grammar, (*grammar)->name(), grammar_to_json((*grammar)->spec()));
   if (record) record->grammar = *grammar;
   return record;
+}
+
+Expected<StoredResource> build_grammar(std::string_view document) {
+  return grammar_record(load_grammar(document));
 }
 
 Expected<StoredResource> build_library(const nlohmann::json& json) {
@@ -121,7 +124,7 @@ Expected<StoredResource> prepare_resource(ResourceKind kind, const Request& requ
     }
     auto json = json_upload(kind, request.body);
     if (!json) return json.take_error();
-    return build_grammar(json->dump());
+    return grammar_record(grammar_from_json(*json));  // the document read once, not dumped and read again
   }
   auto json = json_upload(kind, request.body);
   if (!json) return json.take_error();
