@@ -71,6 +71,9 @@ Expected<std::vector<SourceLine>> split_source(std::string_view document) {
   if (document.substr(0, 3) == "\xEF\xBB\xBF") document.remove_prefix(3);
 
   std::vector<SourceLine> lines;
+  // One allocation: 8 MiB of line breaks are 8 million lines, and growing the vector to them took
+  // 23 reallocations into fresh memory, half the time of reading such a document.
+  lines.reserve(static_cast<std::size_t>(std::count(document.begin(), document.end(), '\n')) + 1);
   std::vector<Problem> problems;
   bool too_long = false;
   std::size_t start = 0;
