@@ -32,17 +32,21 @@ int emit(const api::Response& response) {
     std::cout << response.body << '\n';
     return 0;
   }
+  // One write for all the lines: std::cerr is unbuffered, every << was a write of its own, and a
+  // grammar can have 65 000 problems.
+  std::string text;
   try {
     const auto problem = nlohmann::json::parse(response.body);
-    std::cerr << "error: " << problem.value("detail", problem.value("title", std::string("failed"))) << '\n';
+    text = "error: " + problem.value("detail", problem.value("title", std::string("failed"))) + '\n';
     if (problem.contains("errors"))
       for (const auto& e : problem["errors"]) {
         const std::string where = e.value("pointer", std::string());
-        std::cerr << "  " << (where.empty() ? "" : where + ": ") << e.value("message", std::string()) << '\n';
+        text += "  " + (where.empty() ? "" : where + ": ") + e.value("message", std::string()) + '\n';
       }
   } catch (const std::exception&) {
-    std::cerr << "error: " << response.body << '\n';
+    text = "error: " + response.body + '\n';
   }
+  std::cerr << text;
   std::cout << response.body << '\n';
   return 1;
 }
