@@ -4,6 +4,8 @@
 #include <deque>
 #include <set>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 
 #include "engine/evaluation/budget.hpp"
 #include "engine/evaluation/compatibility.hpp"
@@ -179,14 +181,17 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
                     roots_of(grammar, request),
                     control.adaptations};
   model.terminals.resize(grammar.symbol_count());
+  // Each keyword's target list by key (the last of a key, as check_request allows only one), not
+  // by a search of the lists per keyword: terminals x keywords x keys was up to 10^9 comparisons.
+  std::unordered_map<std::string_view, int> key_of;
+  for (std::size_t i = 0; i < request.targets.size(); ++i)
+    key_of.insert_or_assign(request.targets[i].key, static_cast<int>(i));
   for (auto t : grammar.terminals()) {
     TerminalModel& tm = model.terminals[t];
     tm.primitive = library.find(grammar.terminal(t).primitive);
     for (const auto& keyword : grammar.terminal(t).keywords) {
-      int key = -1;
-      for (std::size_t i = 0; i < request.targets.size(); ++i)
-        if (request.targets[i].key == keyword) key = static_cast<int>(i);
-      tm.keys.push_back(key);
+      const auto found = key_of.find(keyword);
+      tm.keys.push_back(found == key_of.end() ? -1 : found->second);
     }
   }
 

@@ -125,6 +125,26 @@ TEST(LinearTimeReaders, ValidateGrammarJsonWithUsedTerminals) {
   EXPECT_LT(time_ratio([&] { return validate(small, 200); }, [&] { return validate(big, 200); }), kMaxRatio);
 }
 
+// With a library: each terminal the library lacks is placed at its declaration, or at the first
+// rule using it, found by a search of every rule per terminal.
+TEST(LinearTimeReaders, ValidateGrammarWithALibraryLackingItsPrimitives) {
+  const auto grammar_text = [](std::size_t n) {
+    const std::string p = probability(n);
+    std::string s = "START -> t0 (" + p + ")\n";
+    for (std::size_t i = 1; i < n; ++i) s += "  | t" + std::to_string(i) + " (" + p + ")\n";
+    return s;
+  };
+  primitives::Library empty;
+  empty.name = "empty";
+  const std::string small = grammar_text(4000), big = grammar_text(32000);
+  const auto check = [&](const std::string& text) {
+    Response r = handle_validate(text, &empty);
+    EXPECT_EQ(r.status, 422);
+    return r;
+  };
+  EXPECT_LT(time_ratio([&] { return check(small); }, [&] { return check(big); }), kMaxRatio);
+}
+
 // ---- The text readers: every symbol's place is a line:column, counted on from the last one.
 
 // One line of n alternatives (8000 fill a 64 KiB line).
