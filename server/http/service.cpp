@@ -71,6 +71,15 @@ void prepare_sequence_body(json& body, int deadline_ms) {
     options["deadline_ms"] = deadline_ms;
 }
 
+// The body dispatch parsed and validated against the route's schema, taken, not copied. Without it
+// (a caller that skipped dispatch) it is parsed here, with the same limits and problems.
+Expected<std::shared_ptr<json>> parsed_body(const HttpRequest& req, const RouteMatch& m) {
+  if (m.body) return m.body;
+  auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+  if (!parsed) return parsed.take_error();
+  return std::make_shared<json>(std::move(*parsed));
+}
+
 std::string job_noun(const Job& job) {
   return job.kind == Job::Kind::induction ? "induction" : "sequence";
 }
@@ -357,15 +366,9 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
 }
 
 HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
-  // The body dispatch parsed and validated against the schema (an object), taken, not copied. Without
-  // it (a caller that skipped dispatch) it is parsed here, with the same limits and problems.
-  auto body = m.body;
-  if (!body) {
-    auto parsed =
-        api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
-    if (!parsed) return api::problem(parsed.error(), rid);
-    body = std::make_shared<json>(std::move(*parsed));
-  }
+  auto parsed = parsed_body(req, m);
+  if (!parsed) return api::problem(parsed.error(), rid);
+  auto body = std::move(*parsed);
   const bool wait = !(body->contains("wait") && (*body)["wait"].is_boolean() && !(*body)["wait"].get<bool>());
   if (body->is_object()) prepare_sequence_body(*body, config_.deadline_ms);  // else the handler says why
   std::shared_ptr<const json> request = std::move(body);
@@ -445,13 +448,9 @@ bool Service::submit_job(const std::shared_ptr<Job>& job, std::string key,
 }
 
 HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
-  auto body = m.body;
-  if (!body) {
-    auto parsed =
-        api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
-    if (!parsed) return api::problem(parsed.error(), rid);
-    body = std::make_shared<json>(std::move(*parsed));
-  }
+  auto parsed = parsed_body(req, m);
+  if (!parsed) return api::problem(parsed.error(), rid);
+  const auto body = std::move(*parsed);
   // Read at once, so that a bad request is a 4xx now rather than a failed job later.
   api::Context resolving{store_};
   auto read = api::induction_request_from_json(*body, resolving);
