@@ -109,9 +109,8 @@ bool read_noise(const json& j, const std::string& pointer, int dims, Eigen::Vect
   return ok;
 }
 
-// Symmetry with the entry that breaks it, then PSD by factorisation (engine check).
-bool check_covariance(const Eigen::MatrixXd& cov, const std::string& pointer,
-                      std::vector<Problem>& problems) {
+// Symmetry, with the entry that breaks it.
+bool check_symmetric(const Eigen::MatrixXd& cov, const std::string& pointer, std::vector<Problem>& problems) {
   if (cov.size() == 0) return true;
   const double scale = std::max(cov.cwiseAbs().maxCoeff(), 1e-300);
   for (Eigen::Index i = 0; i < cov.rows(); ++i)
@@ -123,11 +122,23 @@ bool check_covariance(const Eigen::MatrixXd& cov, const std::string& pointer,
                 "]");
         return false;
       }
+  return true;
+}
+
+// The rest of the engine's check (PSD by factorisation), as a problem at the covariance.
+bool check_psd(const Eigen::MatrixXd& cov, const std::string& pointer, std::vector<Problem>& problems) {
+  if (cov.size() == 0) return true;
   if (auto problem = primitives::covariance_problem(cov)) {
     add(problems, pointer, "covariance " + *problem);
     return false;
   }
   return true;
+}
+
+// Symmetry with the entry that breaks it, then PSD by factorisation (engine check).
+bool check_covariance(const Eigen::MatrixXd& cov, const std::string& pointer,
+                      std::vector<Problem>& problems) {
+  return check_symmetric(cov, pointer, problems) && check_psd(cov, pointer, problems);
 }
 
 json vector_json(const Eigen::VectorXd& v) {
@@ -178,11 +189,17 @@ Expected<primitives::PrimitivePtr> promp_from_json(const json& j, int dims, cons
   } else {
     ok = read_vector(j["mean"], pointer_append(pointer, "mean"), size, mean, problems) && ok;
   }
+  // The covariance's factorisation (O(n^3): 0.35 s at 2000 x 2000) is ProMP::create's own check;
+  // done here too only when another problem keeps create from running.
+  bool symmetric = false;
+  std::size_t psd_at = 0;  // where its problem goes among the others
   if (!j.contains("cov")) {
     add(problems, pointer_append(pointer, "cov"), "is required");
     ok = false;
   } else if (read_matrix(j["cov"], pointer_append(pointer, "cov"), size, size, cov, problems)) {
-    ok = check_covariance(cov, pointer_append(pointer, "cov"), problems) && ok;
+    symmetric = check_symmetric(cov, pointer_append(pointer, "cov"), problems);
+    psd_at = problems.size();
+    ok = symmetric && ok;
   } else {
     ok = false;
   }
@@ -190,11 +207,19 @@ Expected<primitives::PrimitivePtr> promp_from_json(const json& j, int dims, cons
     ok = read_noise(j["noise"], pointer_append(pointer, "noise"), dims, noise, problems) && ok;
   else
     noise = Eigen::VectorXd::Zero(dims);
-  if (!ok) return invalid_with("invalid ProMP", std::move(problems));
+  if (!ok) {
+    std::vector<Problem> psd;
+    if (symmetric) check_psd(cov, pointer_append(pointer, "cov"), psd);
+    problems.insert(problems.begin() + static_cast<std::ptrdiff_t>(psd_at), psd.begin(), psd.end());
+    return invalid_with("invalid ProMP", std::move(problems));
+  }
   auto promp = primitives::ProMP::create(basis, dims, std::move(mean), std::move(cov), std::move(noise));
   if (!promp) {
     Error e = promp.take_error();
-    for (auto& p : e.problems) p.where = pointer + p.where;
+    for (auto& p : e.problems) {
+      if (p.where == "/cov") p.message = "covariance " + p.message;  // as check_psd says it
+      p.where = pointer + p.where;
+    }
     return invalid_with("invalid ProMP", std::move(e.problems));
   }
   return primitives::PrimitivePtr(std::move(promp).value());

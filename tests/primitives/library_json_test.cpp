@@ -139,6 +139,31 @@ TEST(LibraryJson, EveryBadFieldIsNamed) {
   EXPECT_TRUE(has_pointer(json{{"dims", {"x"}}}, "/primitives"));
 }
 
+// The factorisation runs once (ProMP::create's), unless another problem keeps create from running;
+// the answer is the same either way: the message and its place among the others.
+TEST(LibraryJson, AnIndefiniteCovarianceIsNamedAloneOrAmongOthers) {
+  const std::string p = "/primitives/reach";
+  json j = small_library();
+  j["primitives"]["reach"]["cov"][0][1] = 2.0;
+  j["primitives"]["reach"]["cov"][1][0] = 2.0;
+  auto alone = library_from_json(j);
+  ASSERT_FALSE(alone);
+  ASSERT_EQ(alone.error().problems.size(), 1u);
+  EXPECT_EQ(alone.error().problems[0].where, p + "/cov");
+  EXPECT_EQ(alone.error().problems[0].message.rfind("covariance not positive semi-definite", 0), 0u)
+      << alone.error().problems[0].message;
+
+  j["primitives"]["reach"]["mean"][0] = "x";
+  j["primitives"]["reach"]["noise"] = -1.0;
+  auto among = library_from_json(j);
+  ASSERT_FALSE(among);
+  ASSERT_EQ(among.error().problems.size(), 3u);
+  EXPECT_EQ(among.error().problems[0].where, p + "/mean/0");
+  EXPECT_EQ(among.error().problems[1].where, p + "/cov");
+  EXPECT_EQ(among.error().problems[1].message, alone.error().problems[0].message);
+  EXPECT_EQ(among.error().problems[2].where, p + "/noise");
+}
+
 TEST(LibraryJson, TooManyWeightsIsRefusedBeforeReadingTheMatrix) {
   json j = small_library();
   j["dims"] = json::array();
