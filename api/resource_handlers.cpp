@@ -155,6 +155,50 @@ nlohmann::json resource_json(const StoredResource& resource) {
   return json;
 }
 
+std::string resource_text(const StoredResource& resource) {
+  // The canonical text is an object's dump, keys sorted: "id" goes before the first top-level key
+  // that sorts after it. Found by a scan that skips strings and nested values; a key with an
+  // escape (none of the canonical forms has one) takes the long way.
+  const std::string& c = resource.canonical;
+  const std::string member = "\"id\":\"" + resource.id + "\"";
+  if (c.size() < 2 || c.front() != '{' || c.back() != '}') return resource_json(resource).dump();
+  std::size_t i = 1;
+  while (i < c.size() - 1) {
+    // At a key.
+    if (c[i] != '"') return resource_json(resource).dump();
+    const std::size_t close = c.find('"', i + 1);
+    if (close == std::string::npos) return resource_json(resource).dump();
+    const std::string_view key(c.data() + i + 1, close - i - 1);
+    if (key == "id" || key.find('\\') != std::string_view::npos) return resource_json(resource).dump();
+    if (key > "id") return c.substr(0, i) + member + "," + c.substr(i);
+    // Past the value: to the comma or the closing brace at depth 1.
+    int depth = 0;
+    bool in_string = false;
+    for (i = close + 1; i < c.size(); ++i) {
+      const char ch = c[i];
+      if (in_string) {
+        if (ch == '\\')
+          ++i;
+        else if (ch == '"')
+          in_string = false;
+      } else if (ch == '"') {
+        in_string = true;
+      } else if (ch == '{' || ch == '[') {
+        ++depth;
+      } else if (ch == '}' || ch == ']') {
+        if (depth == 0) break;
+        --depth;
+      } else if (ch == ',' && depth == 0) {
+        break;
+      }
+    }
+    if (i >= c.size()) return resource_json(resource).dump();
+    if (c[i] == '}') break;
+    ++i;  // past the comma
+  }
+  return c.substr(0, c.size() - 1) + (c.size() > 2 ? "," : "") + member + "}";
+}
+
 nlohmann::json resource_summary(const StoredResource& resource) {
   return {{"id", resource.id},
           {"name", resource.name},
@@ -169,7 +213,7 @@ Response handle_upload(ResourceStore& store, ResourceKind kind, const Request& r
   auto outcome = store.put(std::move(*record));
   if (!outcome) return problem(outcome.error(), request.request_id);
   const auto& stored = *outcome->resource;
-  Response r = json_response(outcome->created ? 201 : 200, resource_json(stored).dump());
+  Response r = json_response(outcome->created ? 201 : 200, resource_text(stored));
   r.headers.emplace_back("Location", std::string(collection_path(kind)) + "/" + stored.id);
   r.headers.emplace_back("ETag", etag_for(stored, false));
   return r;
@@ -231,7 +275,7 @@ Response handle_get(const ResourceStore& store, ResourceKind kind, const Request
     r.content_type = "text/plain; charset=utf-8";
     r.body = grammar_to_text(resource->grammar->spec());
   } else {
-    r.body = resource_json(*resource).dump();
+    r.body = resource_text(*resource);
   }
   return r;
 }

@@ -26,6 +26,9 @@ Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id,
 
 // The resource as clients see it: the canonical JSON with "id" added.
 nlohmann::json resource_json(const StoredResource& resource);
+// resource_json(resource).dump(), the same bytes, written into the canonical text rather than by
+// parsing it again (an upload's answer, a GET).
+std::string resource_text(const StoredResource& resource);
 // {"id", "name", "url", "created", "bytes"}
 nlohmann::json resource_summary(const StoredResource& resource);
 
