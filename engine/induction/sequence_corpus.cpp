@@ -114,10 +114,13 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
     while (at < content.size()) {
       const auto end = std::min(content.find_first_of(" \t", at), content.size());
       std::string_view word = content.substr(at, end - at);
-      if (auto defect = grammar::name_defect(word); !defect.empty())
-        add(problems, grammar::location(line, at),
-            "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
-      else if (sequence.terminals.size() < limits::kMaxSequenceSymbols + 1)
+      if (auto defect = grammar::name_defect(word); !defect.empty()) {
+        // A location costs the line up to it: only the problems that are reported get one, so a
+        // line of thousands of bad words stays linear.
+        if (problems.size() < grammar::limits::kMaxProblems)
+          add(problems, grammar::location(line, at),
+              "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
+      } else if (sequence.terminals.size() < limits::kMaxSequenceSymbols + 1)
         sequence.terminals.emplace_back(word);
       at = content.find_first_not_of(" \t", end);
       if (at == std::string_view::npos) break;
