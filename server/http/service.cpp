@@ -158,11 +158,11 @@ void Service::add_routes() {
       },
       true));
   r.add(get("/metrics", [this](const HttpRequest&, const RouteMatch&) {
-    if (store_) {
+    if (attached_store()) {
       metrics_.set_resources(
-          "grammar", static_cast<double>(store_->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
+          "grammar", static_cast<double>(attached_store()->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
       metrics_.set_resources(
-          "library", static_cast<double>(store_->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
+          "library", static_cast<double>(attached_store()->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
     }
     metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
     if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
@@ -206,17 +206,17 @@ void Service::add_routes() {
     r.add(Route{"POST", base,
                 [this, kind](const HttpRequest& req, const RouteMatch& m) {
                   const auto rid = m.request_id;
-                  return api::handle_upload(*store_, kind, to_api(req, m, rid));
+                  return api::handle_upload(*attached_store(), kind, to_api(req, m, rid));
                 },
                 types});
     r.add(get(base, [this, kind](const HttpRequest& req, const RouteMatch& m) {
-      return api::handle_list(*store_, kind, to_api(req, m, m.request_id));
+      return api::handle_list(*attached_store(), kind, to_api(req, m, m.request_id));
     }));
     r.add(get(base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
-      return api::handle_get(*store_, kind, to_api(req, m, m.request_id));
+      return api::handle_get(*attached_store(), kind, to_api(req, m, m.request_id));
     }));
     r.add(Route{"DELETE", base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
-                  return api::handle_delete(*store_, kind, to_api(req, m, m.request_id));
+                  return api::handle_delete(*attached_store(), kind, to_api(req, m, m.request_id));
                 }});
   }
 
@@ -224,7 +224,7 @@ void Service::add_routes() {
   const auto grammar_operation = [this](std::string kind) {
     return [this, kind](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
       const auto rid = m.request_id;
-      auto stored = store_->find(ResourceKind::grammar, m.params.at("id"));
+      auto stored = attached_store()->find(ResourceKind::grammar, m.params.at("id"));
       if (!stored)
         return api::problem(404, "Not Found", "no grammar with id or name '" + m.params.at("id") + "'",
                             {Problem{"", "unknown grammar"}}, rid);
@@ -249,7 +249,7 @@ void Service::add_routes() {
   r.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
               [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
                 const auto rid = m.request_id;
-                auto stored = store_->find(ResourceKind::library, m.params.at("id"));
+                auto stored = attached_store()->find(ResourceKind::library, m.params.at("id"));
                 if (!stored)
                   return api::problem(404, "Not Found",
                                       "no library with id or name '" + m.params.at("id") + "'",
@@ -312,7 +312,7 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   };
   auto task = std::make_shared<Task>();
   auto future = task->done.get_future();
-  api::ResourceStore* store = store_;
+  api::ResourceStore* store = attached_store();
   api::ArrayTextCache* cache = text_cache_.get();
   primitives::AdaptationCache* adaptations = adaptations_.get();
   const auto submitted =
@@ -374,7 +374,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   std::shared_ptr<const json> request = std::move(body);
   const auto id = random_hex(16);
   const std::string location = "/v1/sequences/" + id;
-  api::ResourceStore* store = store_;
+  api::ResourceStore* store = attached_store();
 
   // The finished body: the handler's answer with our id (or, for a failure, the problem).
   auto finish_body = [id](const api::Response& r, bool cancelled, std::uint64_t progress) {
@@ -418,7 +418,7 @@ bool Service::submit_job(const std::shared_ptr<Job>& job, std::string key,
                          std::function<std::string(const api::Response&, bool cancelled)> result,
                          const std::string& rid) {
   const std::string kind = job_noun(*job);
-  api::ResourceStore* store = store_;
+  api::ResourceStore* store = attached_store();
   const auto submitted = pool_.try_submit(
       [this, job, key, work = std::move(work), result = std::move(result), store, kind, rid] {
         job->state = Job::State::running;
@@ -452,11 +452,11 @@ HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m
   if (!parsed) return api::problem(parsed.error(), rid);
   const auto body = std::move(*parsed);
   // Read at once, so that a bad request is a 4xx now rather than a failed job later.
-  api::Context resolving{store_};
+  api::Context resolving{attached_store()};
   auto read = api::induction_request_from_json(*body, resolving);
   if (!read) return api::problem(read.error(), rid);
   auto request = std::make_shared<const api::InductionRequest>(std::move(*read));
-  api::ResourceStore* store = store_;
+  api::ResourceStore* store = attached_store();
   const auto budget = std::chrono::milliseconds(config_.deadline_ms);
 
   if (request->wait) {
@@ -499,7 +499,7 @@ HttpResponse Service::get_result(const RouteMatch& m, const std::string& rid, co
     r.headers.emplace_back("Cache-Control", "no-store");
     return r;
   }
-  if (auto body = store_->sequence(result_key(noun, id))) return api::json_response(200, *body);
+  if (auto body = attached_store()->sequence(result_key(noun, id))) return api::json_response(200, *body);
   return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
                       {Problem{"", "unknown " + noun}}, rid);
 }
@@ -510,7 +510,7 @@ HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid,
     job->cancel = true;
     return plain_json(202, {{"id", id}, {"status", "cancelling"}});
   }
-  auto removed = store_->remove_sequence(result_key(noun, id));
+  auto removed = attached_store()->remove_sequence(result_key(noun, id));
   if (!removed) return api::problem(removed.error(), rid);
   if (!*removed)
     return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
@@ -599,7 +599,7 @@ HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, s
     return api::problem(404, "Not Found", "no route for " + req.method + " " + req.path, {}, rid);
   }
   const Route& route = *match->route;
-  if (!store_ && !route.public_read) return unavailable("the service is starting", rid);
+  if (!attached_store() && !route.public_read) return unavailable("the service is starting", rid);
   if (!route.schema.empty()) {
     auto body = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
     if (!body) {

@@ -31,7 +31,8 @@ class Service {
   Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& pool, JobRegistry& jobs);
 
   // The store is attached once it is open; until then (and while draining) /readyz answers 503.
-  void attach_store(api::ResourceStore* store) { store_ = store; }
+  // Connection threads already answer (/readyz 503) while the main thread opens the store.
+  void attach_store(api::ResourceStore* store) { store_.store(store, std::memory_order_release); }
   void set_readiness(Readiness r) { readiness_ = r; }
   Readiness readiness() const { return readiness_; }
 
@@ -55,6 +56,7 @@ class Service {
   void add_routes();
   std::optional<HttpResponse> check_head(const HttpRequest& head, const std::string& request_id,
                                          std::string& route_label) const;
+  api::ResourceStore* attached_store() const { return store_.load(std::memory_order_acquire); }
   HttpResponse dispatch(const HttpRequest& request, const std::string& request_id, std::string& route_label);
   void finish(const HttpRequest& request, HttpResponse& response, const std::string& request_id,
               const std::string& route_label, std::chrono::steady_clock::time_point start);
@@ -86,7 +88,7 @@ class Service {
   Metrics& metrics_;
   EvaluationPool& pool_;
   JobRegistry& jobs_;
-  api::ResourceStore* store_ = nullptr;
+  std::atomic<api::ResourceStore*> store_{nullptr};
   TokenAuth auth_;
   CorsPolicy cors_;
   StaticFiles static_files_;
