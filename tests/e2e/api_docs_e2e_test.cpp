@@ -35,13 +35,6 @@ const std::string kEllipsis = "\xE2\x80\xA6";  // "…": any value, or any text 
 // is corrected elsewhere; an entry here is a known gap, not a licence).
 const std::set<std::pair<std::string, int>> kStatusesMissingFromOpenapi = {{"POST /v1/tictactoe/move", 409}};
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return "";
@@ -415,7 +408,7 @@ class ApiDocsTest : public ::testing::Test {
     server_ =
         new ServerProcess(*data_dir_, {"--preload", source_dir() + "/examples/tictactoe", "--threads", "2"});
     ASSERT_TRUE(server_->wait_ready()) << server_->log();
-    document_ = new Document(parse_document(read_text(source_dir() + "/docs/api.md")));
+    document_ = new Document(parse_document(read_text_file(source_dir() + "/docs/api.md")));
     httplib::Client c("127.0.0.1", server_->port());
     auto r = c.Get("/openapi.json");
     ASSERT_TRUE(r);

@@ -22,18 +22,11 @@ namespace {
 
 using nlohmann::json;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The demonstrated tic-tac-toe moves of examples/tictactoe/moves.sequences as the JSON request.
 json tictactoe_request() {
   json sequences = json::array();
   json terminals = json::object();
-  std::istringstream in(read_text(source_dir() + "/examples/tictactoe/moves.sequences"));
+  std::istringstream in(read_text_file(source_dir() + "/examples/tictactoe/moves.sequences"));
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream words(line);
@@ -107,7 +100,7 @@ TEST_F(InduceTest, LearnStoreAndSequenceWithTheLearnedGrammar) {
     EXPECT_GT(body_of(p)["probability"].get<double>(), 0.0) << s.dump();
   }
   // It sequences at once: the example scene with the learned grammar instead of the written one.
-  auto scene = json::parse(read_text(source_dir() + "/examples/tictactoe/requests/stone4_field2.json"));
+  auto scene = json::parse(read_text_file(source_dir() + "/examples/tictactoe/requests/stone4_field2.json"));
   scene["grammar"] = "learned_move";
   auto seq = c.Post("/v1/sequences", scene.dump(), "application/json");
   ASSERT_TRUE(seq);

@@ -28,15 +28,8 @@ namespace {
 
 using nlohmann::json;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string example(const std::string& relative) {
-  return read_file(source_dir() + "/examples/" + relative);
+  return read_text_file(source_dir() + "/examples/" + relative);
 }
 
 const char* kGrammarText =
@@ -702,7 +695,7 @@ TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
     ASSERT_TRUE(h);
     EXPECT_EQ(h->status, 200);
     // The process serving is the re-executed one (same pid), with the count in its environment.
-    const std::string environ = read_file("/proc/" + std::to_string(server.pid()) + "/environ");
+    const std::string environ = read_text_file("/proc/" + std::to_string(server.pid()) + "/environ");
     const bool tuned_here = environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos;
     EXPECT_EQ(tuned_here, env.empty())
         << "re-executed only when neither the operator nor the switch said otherwise";

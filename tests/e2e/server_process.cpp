@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include <httplib.h>
 
@@ -27,19 +29,31 @@ std::string mpseq_binary() {
   return MPSEQ_BINARY;
 }
 
-std::string source_dir() { return MPSEQ_SOURCE_DIR; }
+std::string source_dir() {
+  return MPSEQ_SOURCE_DIR;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::string make_temp_dir(const std::string& prefix) {
   std::random_device rd;
-  const auto dir = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   (prefix + "-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
   std::filesystem::create_directories(dir);
   return dir.string();
 }
 
-ServerProcess::ServerProcess(std::string data_dir, std::vector<std::string> args, std::map<std::string, std::string> env) {
+ServerProcess::ServerProcess(std::string data_dir, std::vector<std::string> args,
+                             std::map<std::string, std::string> env) {
   int out[2];
   if (pipe(out) != 0) return;
-  std::vector<std::string> argv_s = {mpseq_binary(), "serve", "--host", "127.0.0.1", "--port", "0", "--data-dir", data_dir};
+  std::vector<std::string> argv_s = {mpseq_binary(), "serve", "--host",     "127.0.0.1",
+                                     "--port",       "0",     "--data-dir", data_dir};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   pid_ = fork();
   if (pid_ == 0) {

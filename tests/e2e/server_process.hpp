@@ -19,7 +19,8 @@ std::string source_dir();
 class ServerProcess {
  public:
   // `env` is added to the environment; `args` follow "serve --host 127.0.0.1 --port 0 --data-dir D".
-  ServerProcess(std::string data_dir, std::vector<std::string> args = {}, std::map<std::string, std::string> env = {});
+  ServerProcess(std::string data_dir, std::vector<std::string> args = {},
+                std::map<std::string, std::string> env = {});
   ~ServerProcess();
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
@@ -43,11 +44,15 @@ class ServerProcess {
   std::thread reader_;
 };
 
+// The whole file as text (empty when it cannot be read).
+std::string read_text_file(const std::string& path);
+
 // A fresh empty directory under the system temp dir.
 std::string make_temp_dir(const std::string& prefix);
 
 // Sends raw bytes on a new connection and returns everything read until the server closes it or
 // `timeout` passes with nothing new (then "<timeout>" is appended).
-std::string raw_exchange(int port, const std::string& bytes, std::chrono::milliseconds timeout = std::chrono::milliseconds(1500));
+std::string raw_exchange(int port, const std::string& bytes,
+                         std::chrono::milliseconds timeout = std::chrono::milliseconds(1500));
 
 }  // namespace mpseq::e2e
