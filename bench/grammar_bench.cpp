@@ -3,6 +3,8 @@
 //   build/mpseq_bench --benchmark_filter='Grammar'
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "engine/core/random.hpp"
@@ -125,6 +127,23 @@ void BM_GrammarSampleTaskGrammar(benchmark::State& state) {
       static_cast<double>(terminals) / static_cast<double>(state.iterations() * 100);
 }
 BENCHMARK(BM_GrammarSampleTaskGrammar)->Unit(benchmark::kMillisecond);
+
+// Sampling with user attributes (the search with chronological backtracking): aⁿbⁿcⁿ, whose B and C
+// prune every rule but the one matching the count.
+void BM_GrammarSampleAnbncn(benchmark::State& state) {
+  std::ifstream in(std::string(MPSEQ_SOURCE_DIR) + "/examples/anbncn/anbncn.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  const Grammar g = std::move(*Grammar::build(std::move(*parse_notation(text.str()))));
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    auto s = sample(g, 1000, seed++);
+    if (!s) state.SkipWithError("sampling failed");
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 1000);
+}
+BENCHMARK(BM_GrammarSampleAnbncn)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
