@@ -6,10 +6,10 @@
 #include "api/json_body.hpp"
 #include "api/json_text.hpp"
 #include "api/problem.hpp"
+#include "engine/derivation/sampler.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/parser.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "engine/grammar/validation.hpp"
 
 namespace mpseq::api {
@@ -178,14 +178,14 @@ Response handle_sample(const grammar::Grammar& grammar, const Request& request) 
   if (!body) return problem(body.error(), request.request_id);
   std::vector<Problem> problems;
   reject_unknown(*body, {"n", "seed", "max_depth"}, problems);
-  std::uint64_t n = 1, seed = 0, max_depth = grammar::SampleOptions{}.max_depth;
-  read_count(*body, "n", 1, grammar::kMaxSamples, n, problems);
+  std::uint64_t n = 1, seed = 0, max_depth = derivation::SampleOptions{}.max_depth;
+  read_count(*body, "n", 1, derivation::kMaxSamples, n, problems);
   read_count(*body, "seed", 0, UINT64_MAX, seed, problems);
-  read_count(*body, "max_depth", 1, grammar::kMaxSampleDepth, max_depth, problems);
+  read_count(*body, "max_depth", 1, derivation::kMaxSampleDepth, max_depth, problems);
   if (!problems.empty()) return unprocessable("invalid sample request", problems, &request);
-  grammar::SampleOptions options;
+  derivation::SampleOptions options;
   options.max_depth = max_depth;
-  auto samples = grammar::sample(grammar, n, seed, options);
+  auto samples = derivation::sample(grammar, n, seed, options);
   if (!samples) return problem(samples.error(), request.request_id);
   json list = json::array();
   for (const auto& s : *samples) {

@@ -8,14 +8,17 @@
 #include <string>
 
 #include "engine/core/random.hpp"
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
-#include "engine/grammar/sampler.hpp"
 
 namespace {
 
 using namespace mpseq::grammar;
+using mpseq::derivation::sample;
+using mpseq::derivation::sample_one;
+using mpseq::derivation::SampleOptions;
 
 // START -> TASK; TASK -> STEP TASK | STEP (or TASK STEP | STEP); STEP -> M0 | … | M19; each Mi has
 // four rules over 30 terminals and higher-numbered M's: 103 rules, ambiguous, with unary chains.

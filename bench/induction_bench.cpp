@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "engine/core/random.hpp"
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/grammar/notation.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "engine/induction/induce.hpp"
 
 namespace {
@@ -41,7 +41,7 @@ induction::SequenceCorpus demonstrations(const grammar::Grammar& g, std::size_t 
   induction::SequenceCorpus corpus;
   for (std::uint64_t i = 0; corpus.sequences.size() < n && i < 10'000'000; ++i) {
     Random random = Random::stream(17, i);
-    auto s = grammar::sample_one(g, random);
+    auto s = derivation::sample_one(g, random);
     if (!s || !keep(s->terminals.size())) continue;
     induction::DemonstratedSequence d;
     for (auto t : s->terminals) d.terminals.push_back(g.symbol_name(t));

@@ -9,8 +9,12 @@ mpseq_link(mpseq_grammar mpseq_core)
 mpseq_module(mpseq_primitives primitives)
 mpseq_link(mpseq_primitives mpseq_core)
 
+# The search over derivations, for the PCFG sampler and the sequence evaluation alike.
+mpseq_module(mpseq_derivation derivation)
+mpseq_link(mpseq_derivation mpseq_grammar)
+
 mpseq_module(mpseq_evaluation evaluation)
-mpseq_link(mpseq_evaluation mpseq_grammar mpseq_primitives)
+mpseq_link(mpseq_evaluation mpseq_derivation mpseq_primitives)
 
 mpseq_module(mpseq_induction induction)
 mpseq_link(mpseq_induction mpseq_evaluation)
@@ -19,4 +23,4 @@ mpseq_module(mpseq_tasks tasks)
 mpseq_link(mpseq_tasks mpseq_evaluation)
 
 add_library(mpseq_engine INTERFACE)
-target_link_libraries(mpseq_engine INTERFACE mpseq_core mpseq_grammar mpseq_primitives mpseq_evaluation mpseq_induction mpseq_tasks)
+target_link_libraries(mpseq_engine INTERFACE mpseq_core mpseq_grammar mpseq_derivation mpseq_primitives mpseq_evaluation mpseq_induction mpseq_tasks)

@@ -15,6 +15,7 @@ target_compile_definitions(mpseq_test_support INTERFACE MPSEQ_SOURCE_DIR="${PROJ
 
 mpseq_test_suite(core mpseq_core)
 mpseq_test_suite(grammar mpseq_grammar mpseq_api)
+mpseq_test_suite(derivation mpseq_derivation mpseq_api)
 mpseq_test_suite(primitives mpseq_primitives mpseq_api)
 mpseq_test_suite(evaluation mpseq_evaluation mpseq_api)
 mpseq_test_suite(tasks mpseq_tasks mpseq_api)
@@ -35,7 +36,7 @@ add_subdirectory(browser)
 # script ctest includes after the discovered tests (it reads each suite's <target>_TESTS list).
 set(mpseq_concurrency_labels ${CMAKE_CURRENT_BINARY_DIR}/concurrency_labels.cmake)
 file(WRITE ${mpseq_concurrency_labels} [=[
-foreach(suite core grammar primitives evaluation tasks induction api server e2e)
+foreach(suite core grammar derivation primitives evaluation tasks induction api server e2e)
   foreach(test IN LISTS mpseq_${suite}_tests_TESTS)
     if(suite STREQUAL "server" OR suite STREQUAL "e2e" OR test MATCHES "Thread|Concurren|Parallel|Race")
       set_tests_properties("${test}" PROPERTIES LABELS "${suite};concurrency")

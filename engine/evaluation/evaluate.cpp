@@ -10,7 +10,7 @@
 #include "engine/evaluation/budget.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/evaluation/explanation.hpp"
-#include "engine/evaluation/search.hpp"
+#include "engine/evaluation/sequence_scheme.hpp"
 
 namespace mpseq::evaluation {
 
@@ -173,13 +173,8 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
         std::move(problems));
 
   Budget budget(request.options, control);
-  SearchModel model{grammar,
-                    library,
-                    request,
-                    {request.options.k_sigma, request.options.metric},
-                    {},
-                    roots_of(grammar, request),
-                    control.adaptations};
+  SequenceModel model{
+      grammar, request, {request.options.k_sigma, request.options.metric}, {}, control.adaptations};
   model.terminals.resize(grammar.symbol_count());
   // Each keyword's target list by key (the last of a key, as check_request allows only one), not
   // by a search of the lists per keyword: terminals x keywords x keys was up to 10^9 comparisons.
@@ -197,23 +192,32 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
 
   Result result;
   Explanation explanation(grammar, library, request);
-  Search search(model, budget, explanation, result.stats);
-  Search::Outcome outcome = Search::Outcome::found;
+  SequenceScheme scheme(model, budget, explanation, result.stats, request.mode == Mode::sample);
+  const derivation::SearchOptions search_options{request.options.max_depth};
+  SequenceSearch search(grammar, search_options, scheme);
+  const std::vector<grammar::SymbolId> roots = roots_of(grammar, request);
+  SequenceSearch::Outcome outcome = SequenceSearch::Outcome::found;
   if (request.mode == Mode::sample) {
     for (std::uint32_t i = 0; i < request.n; ++i) {
       Random rng = Random::stream(request.seed, i);
-      Sequence sequence;
-      outcome = search.first(rng, sequence);
-      if (outcome != Search::Outcome::found) break;
-      result.sequences.push_back(std::move(sequence));
+      SequenceSearch::Partial found;
+      outcome = search.first(rng, roots, AttributeState::initial(request), found);
+      if (outcome != SequenceSearch::Outcome::found) break;
+      result.sequences.push_back(extract(search, found, model));
       ++result.draws_completed;
     }
   } else {
-    outcome = search.best(request.mode == Mode::top_k ? request.k : 1, result.sequences);
+    std::vector<SequenceSearch::Partial> found;
+    outcome = search.best(request.mode == Mode::top_k ? request.k : 1, roots,
+                          AttributeState::initial(request), found);
+    for (const auto& p : found) result.sequences.push_back(extract(search, p, model));
   }
+  result.stats.backtracks = search.stats().backtracks;
+  result.stats.derivations = search.stats().derivations;
+  result.stats.deepest = search.stats().deepest;
 
   result.failures = explanation.failures();
-  if (outcome == Search::Outcome::stopped) {
+  if (outcome == SequenceSearch::Outcome::stopped) {
     result.status = Status::budget_exhausted;
     result.bound = budget.bound();
   } else if (!result.sequences.empty()) {

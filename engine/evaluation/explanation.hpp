@@ -10,6 +10,7 @@
 #include <tuple>
 #include <vector>
 
+#include "engine/derivation/search.hpp"
 #include "engine/evaluation/request.hpp"
 #include "engine/evaluation/result.hpp"
 #include "engine/evaluation/terminal_scheme.hpp"
@@ -19,7 +20,7 @@
 namespace mpseq::evaluation {
 
 // The symbol path of a failure, spelt out only by failures(): it must stay callable until then.
-using SymbolPath = std::function<std::vector<std::string>()>;
+using derivation::SymbolPath;
 
 class Explanation {
  public:

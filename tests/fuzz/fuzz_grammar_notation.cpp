@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <string_view>
 
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "fuzz_support.hpp"
 
 using namespace mpseq;
@@ -26,15 +26,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string canonical = grammar::print_notation(*spec);
   auto again = grammar::parse_notation(canonical);
   MPSEQ_FUZZ_CHECK(again.has_value(), "the canonical text of a parsed grammar does not parse");
-  MPSEQ_FUZZ_CHECK(fuzz::same_grammar(*again, *spec), "text -> canonical text -> grammar changed the grammar");
+  MPSEQ_FUZZ_CHECK(fuzz::same_grammar(*again, *spec),
+                   "text -> canonical text -> grammar changed the grammar");
   MPSEQ_FUZZ_CHECK(grammar::print_notation(*again) == canonical, "printing the canonical text is not stable");
 
   auto built = grammar::Grammar::build(*spec);
   if (!built || built->start().size() != 1) return 0;
-  grammar::SampleOptions bounds;
+  derivation::SampleOptions bounds;
   bounds.max_depth = 32;
   bounds.max_nodes = 2000;
-  auto samples = grammar::sample(*built, 2, size, bounds);
+  auto samples = derivation::sample(*built, 2, size, bounds);
   if (!samples) return 0;  // a bound: a clear error, fine
   const grammar::Parser parser(*built);
   grammar::ParseOptions parse_bounds;
@@ -49,7 +50,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                      "inside probability below the probability of one of its derivations");
     MPSEQ_FUZZ_CHECK(parsed->best->log_probability >= s.log_probability - tolerance,
                      "Viterbi probability below the probability of another derivation");
-    MPSEQ_FUZZ_CHECK(parsed->best->tree.leaves() == s.terminals, "the Viterbi tree's leaves are not the input");
+    MPSEQ_FUZZ_CHECK(parsed->best->tree.leaves() == s.terminals,
+                     "the Viterbi tree's leaves are not the input");
   }
   return 0;
 }

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "api/grammar_json.hpp"
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/parser.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "engine/induction/candidate_grammar.hpp"
 #include "engine/induction/induce.hpp"
 
@@ -46,7 +46,7 @@ inline std::shared_ptr<const grammar::Grammar> build(const grammar::GrammarSpec&
 }
 
 inline std::vector<Sentence> sample_sentences(const grammar::Grammar& g, std::size_t n, std::uint64_t seed) {
-  auto samples = grammar::sample(g, n, seed);
+  auto samples = derivation::sample(g, n, seed);
   EXPECT_TRUE(samples) << (samples ? "" : samples.error().message);
   std::vector<Sentence> out;
   if (!samples) return out;

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "engine/induction/baselines.hpp"
 #include "engine/induction/induce.hpp"
 #include "engine/induction/sequitur.hpp"
@@ -54,14 +54,14 @@ grammar::Grammar load(const std::string& text) {
 }
 
 // Deep enough for the longest sentence a bigram chain or a recursion draws in 2000 samples.
-grammar::SampleOptions deep() {
-  grammar::SampleOptions o;
-  o.max_depth = grammar::kMaxSampleDepth;
+derivation::SampleOptions deep() {
+  derivation::SampleOptions o;
+  o.max_depth = derivation::kMaxSampleDepth;
   return o;
 }
 
 std::vector<Sentence> sample_sentences(const grammar::Grammar& g, std::size_t n, std::uint64_t seed) {
-  auto samples = grammar::sample(g, n, seed, deep());
+  auto samples = derivation::sample(g, n, seed, deep());
   if (!samples) fail("sampling " + g.name() + ": " + samples.error().message);
   std::vector<Sentence> out;
   for (const auto& s : *samples) {
@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
-  if (samples < 1 || samples > grammar::kMaxSamples) fail("--samples must be between 1 and 10000");
+  if (samples < 1 || samples > derivation::kMaxSamples) fail("--samples must be between 1 and 10000");
 
   const std::vector<Learner> learners = {
       {"induce",

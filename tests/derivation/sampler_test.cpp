@@ -1,6 +1,6 @@
 // Sampling the plain PCFG: frequencies against exact sentence probabilities (χ², fixed seeds),
 // reproducibility, trees consistent with their sentences, and the depth bound.
-#include "engine/grammar/sampler.hpp"
+#include "engine/derivation/sampler.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,12 @@
 
 #include "engine/grammar/parser.hpp"
 #include "engine/grammar/validation.hpp"
-#include "fixtures.hpp"
+#include "grammar/fixtures.hpp"
 
-namespace mpseq::grammar {
+namespace mpseq::derivation {
 namespace {
+
+using namespace grammar;
 
 using testing::make_grammar;
 
@@ -185,4 +187,4 @@ TEST(Sampler, SeveralStartSymbolsAreDrawnUniformly) {
 }
 
 }  // namespace
-}  // namespace mpseq::grammar
+}  // namespace mpseq::derivation

@@ -9,13 +9,15 @@
 #include <sstream>
 
 #include "api/grammar_json.hpp"
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/notation.hpp"
-#include "engine/grammar/sampler.hpp"
 #include "engine/grammar/validation.hpp"
 
-namespace mpseq::grammar {
+namespace mpseq::derivation {
 namespace {
+
+using namespace grammar;
 
 std::string read_example(const std::string& path) {
   std::ifstream in(std::string(MPSEQ_SOURCE_DIR) + "/examples/" + path);
@@ -225,7 +227,8 @@ TEST(AttributeSampler, AnUnsatisfiableRightSiblingIsAnErrorAfterBacktracking) {
   const Grammar g = build(text);
   auto samples = sample(g, 7, 2);
   ASSERT_FALSE(samples);
-  EXPECT_NE(samples.error().message.find("attribute conditions"), std::string::npos) << samples.error().message;
+  EXPECT_NE(samples.error().message.find("attribute conditions"), std::string::npos)
+      << samples.error().message;
 }
 
 TEST(AttributeSampler, RunTimeErrorsMakeTheRuleUnproducible) {
@@ -295,4 +298,4 @@ TEST(AttributeSampler, DerivationJsonShowsTheValuesAtEachNode) {
 }
 
 }  // namespace
-}  // namespace mpseq::grammar
+}  // namespace mpseq::derivation
