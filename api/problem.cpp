@@ -30,6 +30,7 @@ int status_for(const Error& error) {
     case ErrorCode::unsolvable: return 422;
     case ErrorCode::budget_exhausted: return 422;
     case ErrorCode::cancelled: return 499;
+    case ErrorCode::unavailable: return 503;
     case ErrorCode::internal: return 500;
   }
   return 500;
@@ -42,13 +43,16 @@ static const char* title_for(int status) {
     case 413: return "Content Too Large";
     case 422: return "Unprocessable Content";
     case 499: return "Client Closed Request";
+    case 503: return "Service Unavailable";
     default: return "Error";
   }
 }
 
 Response problem(const Error& error, const std::string& request_id) {
   const int status = status_for(error);
-  return problem(status, title_for(status), error.message, error.problems, request_id);
+  auto r = problem(status, title_for(status), error.message, error.problems, request_id);
+  if (status == 503) r.headers.emplace_back("Retry-After", "1");  // the store reconnects by itself
+  return r;
 }
 
 Response json_response(int status, std::string body) {

@@ -118,7 +118,7 @@ void MemoryResourceStore::touch(ResourceKind kind, std::string_view id, std::int
   }
 }
 
-std::size_t MemoryResourceStore::size(ResourceKind kind) const {
+std::size_t MemoryResourceStore::count(ResourceKind kind) const {
   std::lock_guard lock(mutex_);
   return collection(kind).by_id.size();
 }
@@ -134,10 +134,10 @@ Expected<void> MemoryResourceStore::put_sequence(const std::string& id, const st
   return {};
 }
 
-std::optional<std::string> MemoryResourceStore::sequence(std::string_view id) const {
+Expected<std::optional<std::string>> MemoryResourceStore::sequence(std::string_view id) const {
   std::lock_guard lock(mutex_);
-  if (auto it = sequences_.find(id); it != sequences_.end()) return it->second;
-  return std::nullopt;
+  if (auto it = sequences_.find(id); it != sequences_.end()) return std::optional<std::string>(it->second);
+  return std::optional<std::string>();
 }
 
 Expected<bool> MemoryResourceStore::remove_sequence(std::string_view id) {

@@ -54,10 +54,14 @@ class ResourceStore : public Catalog {
   virtual ResourcePage list(ResourceKind kind, std::int64_t after, std::size_t limit) const = 0;
   // True when something was deleted.
   virtual Expected<bool> remove(ResourceKind kind, std::string_view id) = 0;
+  virtual std::size_t count(ResourceKind kind) const = 0;
+  // Whether the store answers now (/readyz); an embedded store always does.
+  virtual Expected<void> check() const { return {}; }
 
   // Finished sequence responses, by their id.
   virtual Expected<void> put_sequence(const std::string& id, const std::string& body) = 0;
-  virtual std::optional<std::string> sequence(std::string_view id) const = 0;
+  // Nothing when there is no such result; an error when the store cannot tell now.
+  virtual Expected<std::optional<std::string>> sequence(std::string_view id) const = 0;
   virtual Expected<bool> remove_sequence(std::string_view id) = 0;
 
   std::shared_ptr<const grammar::Grammar> grammar(std::string_view id_or_name) const override;
@@ -72,8 +76,9 @@ class MemoryResourceStore : public ResourceStore {
   ResourcePage list(ResourceKind kind, std::int64_t after, std::size_t limit) const override;
   Expected<bool> remove(ResourceKind kind, std::string_view id) override;
   Expected<void> put_sequence(const std::string& id, const std::string& body) override;
-  std::optional<std::string> sequence(std::string_view id) const override;
+  Expected<std::optional<std::string>> sequence(std::string_view id) const override;
   Expected<bool> remove_sequence(std::string_view id) override;
+  std::size_t count(ResourceKind kind) const override;
 
   // For a persistent store: whether `id` is present, and adding a record with its own sequence,
   // created time and upload order (`uploaded`, which decides what a name means) as loaded.
@@ -81,7 +86,6 @@ class MemoryResourceStore : public ResourceStore {
   void insert_loaded(StoredResource resource, std::int64_t uploaded);
   // Marks an existing id as the newest upload of its name.
   void touch(ResourceKind kind, std::string_view id, std::int64_t uploaded);
-  std::size_t size(ResourceKind kind) const;
   std::int64_t next_sequence() const;
   static std::string now_rfc3339();
 

@@ -12,7 +12,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       cmake make g++ pkg-config libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libfmt-dev \
-      libvalijson-dev prometheus-cpp-dev libcli11-dev libsqlite3-dev libssl-dev \
+      libvalijson-dev prometheus-cpp-dev libcli11-dev libsqlite3-dev libpq-dev libssl-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -26,7 +26,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 # Exactly the libraries `mpseq` links (docker/check_runtime_deps.sh compares this list with ldd).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libcpp-httplib0.11 libspdlog1.10 libfmt9 libsqlite3-0 libssl3 libprometheus-cpp-core1.0 \
+      libcpp-httplib0.11 libspdlog1.10 libfmt9 libsqlite3-0 libpq5 libssl3 libprometheus-cpp-core1.0 \
  && rm -rf /var/lib/apt/lists/*
 # A fixed, unprivileged uid/gid so that a bind-mounted data directory can be chowned to it.
 RUN groupadd --system --gid 10001 mpseq \

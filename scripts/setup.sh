@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(cmake g++ pkg-config ccache libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libfmt-dev
           libgtest-dev libgmock-dev libbenchmark-dev libvalijson-dev prometheus-cpp-dev libcli11-dev
-          libsqlite3-dev sqlite3 libssl-dev)
+          libsqlite3-dev sqlite3 libssl-dev libpq-dev postgresql)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -7,11 +7,35 @@
 
 namespace mpseq::server {
 
+bool is_postgres_uri(const std::string& store) {
+  return store.starts_with("postgresql://") || store.starts_with("postgres://");
+}
+
+std::string redact_password(const std::string& uri) {
+  const auto scheme = uri.find("://");
+  if (scheme == std::string::npos) return uri;
+  const auto at = uri.find('@', scheme + 3);
+  const auto slash = uri.find('/', scheme + 3);
+  if (at == std::string::npos || (slash != std::string::npos && slash < at)) return uri;
+  const auto colon = uri.find(':', scheme + 3);
+  if (colon == std::string::npos || colon > at) return uri;
+  return uri.substr(0, colon + 1) + "<redacted>" + uri.substr(at);
+}
+
 void add_serve_options(CLI::App& c, ServerConfig& config) {
   c.add_option("--host", config.host, "address to listen on")->envname("MPSEQ_HOST");
   c.add_option("--port", config.port, "port (0: any free one, printed at start)")
       ->envname("MPSEQ_PORT")->check(CLI::Range(0, 65535));
   c.add_option("--data-dir", config.data_dir, "directory of the SQLite store")->envname("MPSEQ_DATA_DIR");
+  c.add_option("--store", config.store, "postgresql://user@host:port/db to share one database (default: SQLite in --data-dir)")
+      ->envname("MPSEQ_STORE");
+  c.add_option("--store-pool", config.store_pool, "PostgreSQL connections per replica")
+      ->envname("MPSEQ_STORE_POOL")->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+  c.add_option("--statement-timeout-ms", config.statement_timeout_ms, "PostgreSQL statement timeout")
+      ->envname("MPSEQ_STATEMENT_TIMEOUT_MS")->check(CLI::Range(1, 600000));
+  c.add_option("--job-lease-ms", config.job_lease_ms,
+               "how long a shared job stays claimed by a replica that stops renewing it")
+      ->envname("MPSEQ_JOB_LEASE_MS")->check(CLI::Range(100, 3600000));
   c.add_option("--preload", config.preload, "upload every grammar and library in DIR at start")
       ->envname("MPSEQ_PRELOAD");
   c.add_option("--web-dir", config.web_dir, "static web UI directory")->envname("MPSEQ_WEB_DIR");
@@ -73,6 +97,8 @@ Expected<void> finalize(ServerConfig& config) {
   // threads turns a burst they could carry into 503s (32 keep-alive clients against 2 + 8 slots did);
   // half of them still sheds load with 503 + Retry-After before every connection thread is stuck.
   if (config.queue == 0) config.queue = std::max(4 * config.threads, config.http_threads / 2);
+  if (!config.store.empty() && !is_postgres_uri(config.store))
+    return Error::at("--store", "the store must be a postgresql:// (or postgres://) URI; leave it out for SQLite");
   if (config.web_dir.empty()) {
 #ifdef MPSEQ_WEB_DIR
     config.web_dir = MPSEQ_WEB_DIR;
@@ -85,6 +111,10 @@ nlohmann::json describe(const ServerConfig& c) {
   return {{"host", c.host},
           {"port", c.port},
           {"data_dir", c.data_dir},
+          {"store", redact_password(c.store)},
+          {"store_pool", c.store_pool},
+          {"statement_timeout_ms", c.statement_timeout_ms},
+          {"job_lease_ms", c.job_lease_ms},
           {"preload", c.preload},
           {"web_dir", c.web_dir},
           {"threads", c.threads},

@@ -15,6 +15,12 @@ struct ServerConfig {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port (printed in the "listening" log line)
   std::string data_dir = "./data";
+  // Empty: SQLite in data_dir. postgresql://...: one PostgreSQL database shared by every replica
+  // (libpq reads the URI, its PG* environment variables and sslmode as it documents).
+  std::string store;
+  std::size_t store_pool = 8;        // PostgreSQL connections per replica
+  int statement_timeout_ms = 5000;   // PostgreSQL statement and lock timeout
+  int job_lease_ms = 10000;          // a shared job's lease; the running replica renews it
   std::vector<std::string> preload;  // directories of grammars and libraries uploaded at start
   std::string web_dir;               // static web UI; default: the source tree's server/web
 
@@ -46,6 +52,10 @@ struct ServerConfig {
   std::vector<std::string> cors_origins;  // allow-list; empty: CORS off
   std::string log_level = "info";
 };
+
+bool is_postgres_uri(const std::string& store);
+// The URI as printed: user:password@ becomes user:<redacted>@.
+std::string redact_password(const std::string& uri);
 
 // Adds the options of `serve` to `command`, bound to `config`.
 void add_serve_options(CLI::App& command, ServerConfig& config);

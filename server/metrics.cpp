@@ -58,10 +58,38 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Help("Asynchronous sequence jobs not finished")
                .Register(*registry_)
                .Add({});
+  store_query_seconds_ = &prometheus::BuildHistogram()
+                              .Name("mpseq_store_query_duration_seconds")
+                              .Help("Time of one statement on the shared store (PostgreSQL)")
+                              .Register(*registry_)
+                              .Add({}, latency_buckets());
+  auto& pool = prometheus::BuildGauge()
+                   .Name("mpseq_store_pool_connections")
+                   .Help("The shared store's connection pool: open, in use, and its bound (max)")
+                   .Register(*registry_);
+  pool_open_ = &pool.Add({{"state", "open"}});
+  pool_in_use_ = &pool.Add({{"state", "in_use"}});
+  pool_max_ = &pool.Add({{"state", "max"}});
+  shared_jobs_ = &prometheus::BuildGauge()
+                      .Name("mpseq_shared_jobs")
+                      .Help("Asynchronous jobs queued or running in the shared store, all replicas")
+                      .Register(*registry_)
+                      .Add({});
+  lease_takeovers_ = &prometheus::BuildCounter()
+                          .Name("mpseq_job_lease_takeovers_total")
+                          .Help("Shared jobs this replica claimed after another replica's lease ran out")
+                          .Register(*registry_)
+                          .Add({});
   text_cache_ = memo_metrics("text_cache", "Trajectory arrays looked up in the text cache", "Arrays");
   adaptation_cache_ =
       memo_metrics("adaptation_cache",
                    "Reach, conditioning and trajectory answers looked up in the adaptation cache", "Answers");
+}
+
+void Metrics::set_store_pool(std::size_t open, std::size_t in_use, std::size_t max) {
+  pool_open_->Set(static_cast<double>(open));
+  pool_in_use_->Set(static_cast<double>(in_use));
+  pool_max_->Set(static_cast<double>(max));
 }
 
 Metrics::MemoMetrics Metrics::memo_metrics(const std::string& name, const std::string& what,

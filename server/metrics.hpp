@@ -27,6 +27,13 @@ class Metrics {
   prometheus::Gauge& requests_in_flight() { return *in_flight_; }
   prometheus::Gauge& jobs_active() { return *jobs_; }
   void set_resources(const std::string& kind, double count);
+  // The shared store (PostgreSQL): one statement's time; the pool's connections open and in use
+  // and its bound; jobs queued or running in the database; jobs taken over from a replica whose
+  // lease ran out.
+  void observe_store_query(double seconds) { store_query_seconds_->Observe(seconds); }
+  void set_store_pool(std::size_t open, std::size_t in_use, std::size_t max);
+  prometheus::Gauge& shared_jobs() { return *shared_jobs_; }
+  prometheus::Counter& lease_takeovers() { return *lease_takeovers_; }
   // The trajectory text cache and the adaptation cache as of now (their counters advance by what
   // happened since the last call).
   void set_text_cache(const MemoStats& stats) { set_memo(text_cache_, stats); }
@@ -45,6 +52,12 @@ class Metrics {
   prometheus::Gauge* running_;
   prometheus::Gauge* in_flight_;
   prometheus::Gauge* jobs_;
+  prometheus::Histogram* store_query_seconds_;
+  prometheus::Gauge* pool_open_;
+  prometheus::Gauge* pool_in_use_;
+  prometheus::Gauge* pool_max_;
+  prometheus::Gauge* shared_jobs_;
+  prometheus::Counter* lease_takeovers_;
   // One BoundedMemo's lookups, evictions, bytes and entries: mpseq_<name>_...
   struct MemoMetrics {
     prometheus::Counter* hits;

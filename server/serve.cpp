@@ -18,6 +18,9 @@
 #include "server/logging.hpp"
 #include "server/malloc_tuning.hpp"
 #include "server/metrics.hpp"
+#include "server/jobs/shared_job_runner.hpp"
+#include "server/store/postgres_store.hpp"
+#include "server/store/shared_job_queue.hpp"
 #include "server/store/sqlite_store.hpp"
 
 namespace mpseq::server {
@@ -112,19 +115,69 @@ int serve(ServerConfig config) {
   log_lifecycle("listening", {{"host", config.host}, {"port", *port}});
   std::thread listener([&http] { http.run(); });
 
-  StoreLoadReport report;
-  auto store = SqliteStore::open(config.data_dir, config.max_sequences, &report);
-  if (!store) {
-    log_event(spdlog::level::critical, "cannot open the store", {{"error", store.error().message}});
-    http.stop();
-    listener.join();
-    return 1;
+  std::unique_ptr<api::ResourceStore> store;
+  std::shared_ptr<PostgresPool> db_pool;
+  std::unique_ptr<SharedJobQueue> job_queue;
+  std::unique_ptr<SharedJobRunner> runner;
+  if (config.store.empty()) {
+    StoreLoadReport report;
+    auto sqlite = SqliteStore::open(config.data_dir, config.max_sequences, &report);
+    if (!sqlite) {
+      log_event(spdlog::level::critical, "cannot open the store", {{"error", sqlite.error().message}});
+      http.stop();
+      listener.join();
+      return 1;
+    }
+    log_event(spdlog::level::info, "store opened",
+              {{"data_dir", config.data_dir}, {"grammars", report.grammars}, {"libraries", report.libraries},
+               {"sequences", report.sequences}, {"skipped", report.skipped}});
+    store = std::move(*sqlite);
+  } else {
+    PostgresPoolOptions options;
+    options.conninfo = config.store;
+    options.max_connections = config.store_pool;
+    options.statement_timeout_ms = config.statement_timeout_ms;
+    options.observe_query = [&metrics](double seconds) { metrics.observe_store_query(seconds); };
+    db_pool = std::make_shared<PostgresPool>(options);
+    // The database may come up after the replicas (compose starts them together): wait for it,
+    // answering /readyz 503 meanwhile. A schema newer than this binary is not worth waiting for.
+    auto backoff = std::chrono::milliseconds(250);
+    while (true) {
+      auto opened = PostgresStore::open(db_pool, config.max_sequences);
+      if (opened) {
+        store = std::move(*opened);
+        break;
+      }
+      if (opened.error().code != ErrorCode::unavailable) {
+        log_event(spdlog::level::critical, "cannot open the store", {{"error", opened.error().message}});
+        http.stop();
+        listener.join();
+        return 1;
+      }
+      log_event(spdlog::level::warn, "waiting for the database", {{"error", opened.error().message}});
+      const timespec wait{backoff.count() / 1000, (backoff.count() % 1000) * 1000000};
+      if (sigtimedwait(&signals, nullptr, &wait) > 0) {
+        http.stop();
+        listener.join();
+        return 0;
+      }
+      backoff = std::min(backoff * 2, std::chrono::milliseconds(4000));
+    }
+    log_event(spdlog::level::info, "store opened", {{"store", redact_password(config.store)}, {"schema", kPostgresSchemaVersion}});
+    job_queue = std::make_unique<SharedJobQueue>(db_pool);
+    runner = std::make_unique<SharedJobRunner>(
+        *job_queue, metrics, std::chrono::milliseconds(config.job_lease_ms),
+        [&pool] { return pool.queued() == 0 && pool.running() < pool.threads(); },
+        [&service](const ClaimedJob& claimed) { return service.start_claimed(claimed); });
+    service.attach_job_runner(runner.get());
+    service.on_scrape([&metrics, &db_pool, &job_queue] {
+      const auto stats = db_pool->stats();
+      metrics.set_store_pool(stats.open, stats.in_use, stats.max);
+      if (auto depth = job_queue->depth()) metrics.shared_jobs().Set(static_cast<double>(*depth));
+    });
   }
-  log_event(spdlog::level::info, "store opened",
-            {{"data_dir", config.data_dir}, {"grammars", report.grammars}, {"libraries", report.libraries},
-             {"sequences", report.sequences}, {"skipped", report.skipped}});
-  for (const auto& dir : config.preload) preload(**store, dir);
-  service.attach_store(store->get());
+  for (const auto& dir : config.preload) preload(*store, dir);
+  service.attach_store(store.get());
   service.set_readiness(Readiness::ready);
   log_lifecycle("ready", {{"port", *port}});
 
@@ -132,6 +185,7 @@ int serve(ServerConfig config) {
   sigwait(&signals, &signal_number);
   log_lifecycle("draining", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"}});
   service.set_readiness(Readiness::draining);
+  if (runner) runner->stop_claiming();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(config.drain_timeout_s);
   while (service.in_flight() > 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -145,7 +199,8 @@ int serve(ServerConfig config) {
   http.stop();
   listener.join();
   pool.shutdown();
-  (*store)->close();
+  runner.reset();
+  if (auto* sqlite = dynamic_cast<SqliteStore*>(store.get())) sqlite->close();
   log_lifecycle("stopped", {});
   return 0;
 }

@@ -11,6 +11,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::unsolvable: return "unsolvable";
     case ErrorCode::budget_exhausted: return "budget_exhausted";
     case ErrorCode::cancelled: return "cancelled";
+    case ErrorCode::unavailable: return "unavailable";
     case ErrorCode::internal: return "internal";
   }
   return "internal";

@@ -21,6 +21,7 @@ enum class ErrorCode {
   unsolvable,       // a well-formed question without an answer
   budget_exhausted, // a bound (depth, evaluations, deadline) stopped the work
   cancelled,
+  unavailable,      // a service the work depends on (the database) is down for now: retry later
   internal,
 };
 

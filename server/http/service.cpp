@@ -80,6 +80,14 @@ Expected<std::shared_ptr<json>> parsed_body(const HttpRequest& req, const RouteM
   return std::make_shared<json>(std::move(*parsed));
 }
 
+// A finished sequence as stored: the handler's answer with our id (or, for a failure, the problem).
+std::string sequence_result_body(const std::string& id, const api::Response& r, bool cancelled,
+                                 std::uint64_t progress) {
+  if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{') return with_id(r.body, id);
+  if (cancelled) return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
+  return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
+}
+
 std::string job_noun(const Job& job) {
   return job.kind == Job::Kind::induction ? "induction" : "sequence";
 }
@@ -148,6 +156,8 @@ void Service::add_routes() {
       [this](const HttpRequest&, const RouteMatch& m) {
         switch (readiness_.load()) {
           case Readiness::ready:
+            if (auto* store = attached_store(); store && !store->check())
+              return unavailable("the database is unavailable", m.request_id);
             return plain_json(200, {{"status", "ready"}});
           case Readiness::starting:
             return unavailable("starting", m.request_id);
@@ -159,12 +169,11 @@ void Service::add_routes() {
       true));
   r.add(get("/metrics", [this](const HttpRequest&, const RouteMatch&) {
     if (attached_store()) {
-      metrics_.set_resources(
-          "grammar", static_cast<double>(attached_store()->list(ResourceKind::grammar, 0, SIZE_MAX).items.size()));
-      metrics_.set_resources(
-          "library", static_cast<double>(attached_store()->list(ResourceKind::library, 0, SIZE_MAX).items.size()));
+      metrics_.set_resources("grammar", static_cast<double>(attached_store()->count(ResourceKind::grammar)));
+      metrics_.set_resources("library", static_cast<double>(attached_store()->count(ResourceKind::library)));
     }
     metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
+    if (on_scrape_ && attached_store()) on_scrape_();
     if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
     if (adaptations_) metrics_.set_adaptation_cache(adaptations_->stats());
     HttpResponse res;
@@ -374,24 +383,14 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   std::shared_ptr<const json> request = std::move(body);
   const auto id = random_hex(16);
   const std::string location = "/v1/sequences/" + id;
-  api::ResourceStore* store = attached_store();
-
-  // The finished body: the handler's answer with our id (or, for a failure, the problem).
-  auto finish_body = [id](const api::Response& r, bool cancelled, std::uint64_t progress) {
-    if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{')
-      return with_id(r.body, id);
-    if (cancelled)
-      return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
-    return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
-  };
 
   if (wait) {
     auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
       return api::handle_sequence(*request, context, rid);
     });
     if (response.status < 200 || response.status >= 300) return response;
-    response.body = finish_body(response, false, 0);
-    if (auto stored = store->put_sequence(id, response.body); !stored)
+    response.body = sequence_result_body(id, response, false, 0);
+    if (auto stored = attached_store()->put_sequence(id, response.body); !stored)
       log_event(spdlog::level::err, "cannot store a sequence",
                 {{"request_id", rid}, {"error", stored.error().message}});
     response.status = 201;
@@ -399,52 +398,108 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
     return response;
   }
 
-  auto job = jobs_.create(id);
-  auto work = [request, rid](const api::Context& context) {
-    return api::handle_sequence(*request, context, rid);
-  };
-  auto result = [finish_body, job](const api::Response& r, bool cancelled) {
-    return finish_body(r, cancelled, job->progress.load());
-  };
-  if (!submit_job(job, job->id, std::move(work), std::move(result), rid))
-    return unavailable("the evaluation queue is full; retry shortly", rid);
+  if (runner_) {
+    if (auto queued = runner_->queue().enqueue(id, "sequence", request->dump()); !queued)
+      return api::problem(queued.error(), rid);
+    runner_->wake();
+  } else {
+    auto job = jobs_.create(id);
+    if (!submit_job(job, sequence_job(job, request, rid), rid))
+      return unavailable("the evaluation queue is full; retry shortly", rid);
+  }
   auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", {{"evaluations", 0}}}});
   response.headers.emplace_back("Location", location);
   return response;
 }
 
-bool Service::submit_job(const std::shared_ptr<Job>& job, std::string key,
-                         std::function<api::Response(const api::Context&)> work,
-                         std::function<std::string(const api::Response&, bool cancelled)> result,
-                         const std::string& rid) {
+Service::JobPlan Service::sequence_job(const std::shared_ptr<Job>& job, std::shared_ptr<const json> request,
+                                       const std::string& rid) {
+  JobPlan plan;
+  plan.key = job->id;
+  plan.work = [request, rid](const api::Context& context) { return api::handle_sequence(*request, context, rid); };
+  plan.result = [job](const api::Response& r, bool cancelled) {
+    return sequence_result_body(job->id, r, cancelled, job->progress.load());
+  };
+  return plan;
+}
+
+Expected<Service::JobPlan> Service::induction_job(const std::shared_ptr<Job>& job, const json& body,
+                                                  const std::string& rid) {
+  api::ResourceStore* store = attached_store();
+  api::Context resolving{store};
+  auto read = api::induction_request_from_json(body, resolving);
+  if (!read) return read.take_error();
+  auto request = std::make_shared<const api::InductionRequest>(std::move(*read));
+  const auto budget = std::chrono::milliseconds(config_.deadline_ms);
+  JobPlan plan;
+  plan.key = result_key("induction", job->id);
+  plan.work = [request, store, budget, rid](const api::Context& context) {
+    return api::handle_induce(*request, context, store, Clock::now() + budget, rid);
+  };
+  plan.result = [job](const api::Response& r, bool cancelled) {
+    if (r.status >= 200 && r.status < 300)
+      return with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
+    if (cancelled)
+      return json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
+    return json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
+  };
+  return plan;
+}
+
+bool Service::submit_job(const std::shared_ptr<Job>& job, JobPlan plan, const std::string& rid) {
   const std::string kind = job_noun(*job);
   api::ResourceStore* store = attached_store();
-  const auto submitted = pool_.try_submit(
-      [this, job, key, work = std::move(work), result = std::move(result), store, kind, rid] {
-        job->state = Job::State::running;
-        const auto start = Clock::now();
-        api::Context context{
-            store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get(), &job->best_score};
-        api::Response r;
-        try {
-          r = work(context);
-        } catch (...) {
-          r = api::problem(500, "Internal Server Error", "the " + kind + " failed unexpectedly", {}, rid);
-        }
-        const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
-        if (auto stored = store->put_sequence(key, result(r, cancelled)); !stored)
-          log_event(spdlog::level::err, "cannot store a result",
-                    {{"request_id", rid}, {"kind", kind}, {"error", stored.error().message}});
-        metrics_.observe_evaluation(kind, cancelled ? "cancelled" : outcome_of(r),
-                                    std::chrono::duration<double>(Clock::now() - start).count());
-        job->state = Job::State::finished;
-        jobs_.remove(job->id);
-      });
+  const auto submitted = pool_.try_submit([this, job, plan = std::move(plan), store, kind, rid] {
+    job->state = Job::State::running;
+    const auto start = Clock::now();
+    api::Context context{
+        store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get(), &job->best_score};
+    api::Response r;
+    try {
+      r = plan.work(context);
+    } catch (...) {
+      r = api::problem(500, "Internal Server Error", "the " + kind + " failed unexpectedly", {}, rid);
+    }
+    const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
+    // A shared job stopped by this replica's shutdown is not cancelled: another replica runs it.
+    const bool give_back = job->shared && cancelled && cancel_all_;
+    const auto body = plan.result(r, cancelled);
+    if (job->shared) {
+      runner_->finish(*job, plan.key, body, give_back);
+    } else if (auto stored = store->put_sequence(plan.key, body); !stored) {
+      log_event(spdlog::level::err, "cannot store a result",
+                {{"request_id", rid}, {"kind", kind}, {"error", stored.error().message}});
+    }
+    metrics_.observe_evaluation(kind, cancelled ? "cancelled" : outcome_of(r),
+                                std::chrono::duration<double>(Clock::now() - start).count());
+    job->state = Job::State::finished;
+    jobs_.remove(job->id);
+  });
   if (!submitted) {
     jobs_.remove(job->id);
     metrics_.observe_evaluation(kind, "rejected", 0.0);
   }
   return submitted;
+}
+
+std::shared_ptr<Job> Service::start_claimed(const ClaimedJob& claimed) {
+  const bool induction = claimed.kind == "induction";
+  auto job = jobs_.create(claimed.id, induction ? Job::Kind::induction : Job::Kind::sequence, true);
+  job->cancel = claimed.cancel;
+  const std::string rid = "job-" + claimed.id;
+  auto body = std::make_shared<json>(json::parse(claimed.request, nullptr, false));
+  auto plan = induction ? induction_job(job, *body, rid) : Expected<JobPlan>(sequence_job(job, body, rid));
+  if (!plan) {
+    // What was valid when queued is not any more (a library deleted meanwhile): the job fails.
+    runner_->finish(*job, result_key(job_noun(*job), job->id),
+                    json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(api::problem(plan.error(), rid).body)}}
+                        .dump(),
+                    false);
+    jobs_.remove(job->id);
+    return job;
+  }
+  if (!submit_job(job, std::move(*plan), rid)) return nullptr;
+  return job;
 }
 
 HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
@@ -469,47 +524,66 @@ HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m
 
   const auto id = random_hex(16);
   const std::string location = "/v1/grammars/induce/" + id;
-  auto job = jobs_.create(id, Job::Kind::induction);
-  auto work = [request, store, budget, rid](const api::Context& context) {
-    return api::handle_induce(*request, context, store, Clock::now() + budget, rid);
-  };
-  auto result = [job](const api::Response& r, bool cancelled) {
-    if (r.status >= 200 && r.status < 300)
-      return with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
-    if (cancelled)
-      return json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
-    return json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
-  };
-  if (!submit_job(job, result_key("induction", id), std::move(work), std::move(result), rid))
-    return unavailable("the evaluation queue is full; retry shortly", rid);
-  // The job may already run (and have progress) by the time this answer is written: say which.
-  const char* state = job->state == Job::State::queued ? "queued" : "running";
-  auto response = plain_json(202, {{"id", id}, {"status", state}, {"progress", progress_json(*job)}});
+  const char* state = "queued";
+  json progress = {{"proposals", 0}, {"best_score", nullptr}};
+  if (runner_) {
+    if (auto queued = runner_->queue().enqueue(id, "induction", body->dump()); !queued)
+      return api::problem(queued.error(), rid);
+    runner_->wake();
+  } else {
+    auto job = jobs_.create(id, Job::Kind::induction);
+    auto plan = induction_job(job, *body, rid);
+    if (!plan) return api::problem(plan.error(), rid);
+    if (!submit_job(job, std::move(*plan), rid)) return unavailable("the evaluation queue is full; retry shortly", rid);
+    // The job may already run (and have progress) by the time this answer is written: say which.
+    if (job->state != Job::State::queued) state = "running";
+    progress = progress_json(*job);
+  }
+  auto response = plain_json(202, {{"id", id}, {"status", state}, {"progress", progress}});
   response.headers.emplace_back("Location", location);
   return response;
 }
 
 HttpResponse Service::get_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
   const auto& id = m.params.at("id");
-  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun) {
-    const char* state = job->state == Job::State::queued ? "queued" : "running";
-    auto r = plain_json(
-        200, {{"id", id}, {"status", job->cancel ? "cancelling" : state}, {"progress", progress_json(*job)}});
+  const auto unfinished = [&](const char* state, bool cancel, json progress) {
+    auto r = plain_json(200, {{"id", id}, {"status", cancel ? "cancelling" : state}, {"progress", std::move(progress)}});
     r.headers.emplace_back("Retry-After", "1");
     r.headers.emplace_back("Cache-Control", "no-store");
     return r;
+  };
+  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun)
+    return unfinished(job->state == Job::State::queued ? "queued" : "running", job->cancel, progress_json(*job));
+  if (runner_) {  // queued, or running on another replica
+    auto shared = runner_->queue().status(id, noun);
+    if (!shared) return api::problem(shared.error(), rid);
+    if (*shared) {
+      const auto& s = **shared;
+      json progress = noun == "induction"
+                          ? json{{"proposals", s.progress}, {"best_score", s.best_score ? json(*s.best_score) : json(nullptr)}}
+                          : json{{"evaluations", s.progress}};
+      return unfinished(s.running ? "running" : "queued", s.cancel, std::move(progress));
+    }
   }
-  if (auto body = attached_store()->sequence(result_key(noun, id))) return api::json_response(200, *body);
+  auto body = attached_store()->sequence(result_key(noun, id));
+  if (!body) return api::problem(body.error(), rid);
+  if (*body) return api::json_response(200, **body);
   return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
                       {Problem{"", "unknown " + noun}}, rid);
 }
 
 HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
   const auto& id = m.params.at("id");
-  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun) {
-    job->cancel = true;
-    return plain_json(202, {{"id", id}, {"status", "cancelling"}});
+  const auto cancelling = [&] { return plain_json(202, {{"id", id}, {"status", "cancelling"}}); };
+  auto job = jobs_.find(id);
+  const bool local = job && job->state != Job::State::finished && job_noun(*job) == noun;
+  if (local) job->cancel = true;
+  if (runner_ && (!local || job->shared)) {  // also in the database, so that whoever runs it stops
+    auto asked = runner_->queue().cancel(id, noun);
+    if (!asked) return api::problem(asked.error(), rid);
+    if (*asked) return cancelling();
   }
+  if (local) return cancelling();
   auto removed = attached_store()->remove_sequence(result_key(noun, id));
   if (!removed) return api::problem(removed.error(), rid);
   if (!*removed)

@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "api/array_text_cache.hpp"
 #include "api/resource_store.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
@@ -20,6 +22,7 @@
 #include "server/http/static_files.hpp"
 #include "server/jobs/evaluation_pool.hpp"
 #include "server/jobs/job_registry.hpp"
+#include "server/jobs/shared_job_runner.hpp"
 #include "server/metrics.hpp"
 
 namespace mpseq::server {
@@ -33,6 +36,14 @@ class Service {
   // The store is attached once it is open; until then (and while draining) /readyz answers 503.
   // Connection threads already answer (/readyz 503) while the main thread opens the store.
   void attach_store(api::ResourceStore* store) { store_.store(store, std::memory_order_release); }
+  // With a shared store (PostgreSQL): asynchronous jobs go to its queue, and `runner` claims them
+  // for this replica. Before attach_store, which publishes it to the connection threads.
+  void attach_job_runner(SharedJobRunner* runner) { runner_ = runner; }
+  // Brings gauges that only the caller can read (the store's pool) up to date before /metrics
+  // answers. Before attach_store, like the runner.
+  void on_scrape(std::function<void()> refresh) { on_scrape_ = std::move(refresh); }
+  // Runs a job the runner claimed; nullptr when the pool is full.
+  std::shared_ptr<Job> start_claimed(const ClaimedJob& claimed);
   void set_readiness(Readiness r) { readiness_ = r; }
   Readiness readiness() const { return readiness_; }
 
@@ -70,13 +81,20 @@ class Service {
 
   HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match,
                              const std::string& request_id);
-  // Runs `work` on the pool as the asynchronous `job`; the text `result` makes of its response (and
-  // whether it was cancelled) is stored under `key` for GET to find. False (job forgotten) when the
-  // queue is full.
-  bool submit_job(const std::shared_ptr<Job>& job, std::string key,
-                  std::function<api::Response(const api::Context&)> work,
-                  std::function<std::string(const api::Response&, bool cancelled)> result,
-                  const std::string& request_id);
+  // Runs the plan's work on the pool as the asynchronous `job`; the text its result makes of the
+  // response (and whether it was cancelled) is stored under its key for GET to find: in the shared
+  // store's job queue for a shared job, else in the store. False (job forgotten) when the queue is full.
+  struct JobPlan {
+    std::string key;  // where the result is stored
+    std::function<api::Response(const api::Context&)> work;
+    std::function<std::string(const api::Response&, bool cancelled)> result;  // the stored text
+  };
+  JobPlan sequence_job(const std::shared_ptr<Job>& job, std::shared_ptr<const nlohmann::json> request,
+                       const std::string& request_id);
+  // Reads the request again (it names stored resources); an error when it no longer reads.
+  Expected<JobPlan> induction_job(const std::shared_ptr<Job>& job, const nlohmann::json& body,
+                                  const std::string& request_id);
+  bool submit_job(const std::shared_ptr<Job>& job, JobPlan plan, const std::string& request_id);
   HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match,
                               const std::string& request_id);
   // GET and DELETE of an asynchronous job's result: `noun` names it in messages ("sequence",
@@ -89,6 +107,8 @@ class Service {
   EvaluationPool& pool_;
   JobRegistry& jobs_;
   std::atomic<api::ResourceStore*> store_{nullptr};
+  SharedJobRunner* runner_ = nullptr;
+  std::function<void()> on_scrape_;
   TokenAuth auth_;
   CorsPolicy cors_;
   StaticFiles static_files_;

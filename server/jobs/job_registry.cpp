@@ -2,8 +2,8 @@
 
 namespace mpseq::server {
 
-std::shared_ptr<Job> JobRegistry::create(std::string id, Job::Kind kind) {
-  auto job = std::make_shared<Job>(id, kind);
+std::shared_ptr<Job> JobRegistry::create(std::string id, Job::Kind kind, bool shared) {
+  auto job = std::make_shared<Job>(id, kind, shared);
   std::lock_guard lock(mutex_);
   jobs_[std::move(id)] = job;
   return job;

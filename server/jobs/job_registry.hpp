@@ -16,9 +16,11 @@ namespace mpseq::server {
 struct Job {
   enum class State { queued, running, finished };
   enum class Kind { sequence, induction };
-  explicit Job(std::string job_id, Kind job_kind = Kind::sequence) : id(std::move(job_id)), kind(job_kind) {}
+  explicit Job(std::string job_id, Kind job_kind = Kind::sequence, bool in_shared_store = false)
+      : id(std::move(job_id)), kind(job_kind), shared(in_shared_store) {}
   const std::string id;
   const Kind kind;
+  const bool shared;  // claimed from the shared store's queue: its result goes back there
   std::atomic<bool> cancel{false};
   std::atomic<std::uint64_t> progress{0};  // evaluations of a sequence; proposals of an induction
   std::atomic<double> best_score{-1.0 / 0.0};  // an induction's best score so far
@@ -28,7 +30,7 @@ struct Job {
 
 class JobRegistry {
  public:
-  std::shared_ptr<Job> create(std::string id, Job::Kind kind = Job::Kind::sequence);
+  std::shared_ptr<Job> create(std::string id, Job::Kind kind = Job::Kind::sequence, bool shared = false);
   std::shared_ptr<Job> find(const std::string& id) const;
   // Forgets a job once its result is stored.
   void remove(const std::string& id);

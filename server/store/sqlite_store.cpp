@@ -233,13 +233,15 @@ Expected<void> SqliteStore::put_sequence(const std::string& id, const std::strin
   return {};
 }
 
-std::optional<std::string> SqliteStore::sequence(std::string_view id) const {
+Expected<std::optional<std::string>> SqliteStore::sequence(std::string_view id) const {
   std::lock_guard lock(db_mutex_);
-  if (!db_) return std::nullopt;
+  if (!db_) return Error{ErrorCode::internal, "the store is closed", {}};
   Statement select(db_, "SELECT body FROM sequences WHERE id = ?;");
   select.bind(1, id);
-  if (select.step() != SQLITE_ROW) return std::nullopt;
-  return select.text(0);
+  const int rc = select.step();
+  if (rc == SQLITE_DONE) return std::optional<std::string>();
+  if (rc != SQLITE_ROW) return db_error(db_, "cannot read the sequence");
+  return std::optional<std::string>(select.text(0));
 }
 
 Expected<bool> SqliteStore::remove_sequence(std::string_view id) {

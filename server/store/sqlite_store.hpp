@@ -37,10 +37,10 @@ class SqliteStore : public api::ResourceStore {
   api::ResourcePage list(api::ResourceKind kind, std::int64_t after, std::size_t limit) const override;
   Expected<bool> remove(api::ResourceKind kind, std::string_view id) override;
   Expected<void> put_sequence(const std::string& id, const std::string& body) override;
-  std::optional<std::string> sequence(std::string_view id) const override;
+  Expected<std::optional<std::string>> sequence(std::string_view id) const override;
   Expected<bool> remove_sequence(std::string_view id) override;
 
-  std::size_t size(api::ResourceKind kind) const { return index_.size(kind); }
+  std::size_t count(api::ResourceKind kind) const override { return index_.count(kind); }
   // Checkpoints the WAL and closes the database; later writes fail. Idempotent.
   void close();
 
