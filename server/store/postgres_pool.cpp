@@ -61,10 +61,13 @@ PostgresPool::PostgresPool(PostgresPoolOptions options) : options_(std::move(opt
 
 PostgresPool::~PostgresPool() {
   std::lock_guard lock(mutex_);
-  for (auto* c : idle_) PQfinish(c);
+  for (auto* c : idle_) {
+    PQfinish(c->pg);
+    delete c;
+  }
 }
 
-Expected<PGconn*> PostgresPool::connect() {
+Expected<PostgresPool::Connection*> PostgresPool::connect() {
   // connect_timeout first: the conninfo's own setting, if any, comes later and wins.
   const char* keys[] = {"connect_timeout", "application_name", "dbname", nullptr};
   const char* values[] = {"3", "mpseq", options_.conninfo.c_str(), nullptr};
@@ -85,7 +88,7 @@ Expected<PGconn*> PostgresPool::connect() {
     PQfinish(c);
     return e;
   }
-  return c;
+  return new Connection{c, {}};
 }
 
 Expected<PostgresPool::Lease> PostgresPool::acquire() {
@@ -96,7 +99,7 @@ Expected<PostgresPool::Lease> PostgresPool::acquire() {
         open_ >= options_.max_connections)
       return unavailable("all " + std::to_string(options_.max_connections) + " connections are busy");
   if (!idle_.empty()) {
-    PGconn* c = idle_.back();
+    Connection* c = idle_.back();
     idle_.pop_back();
     ++in_use_;
     return Lease(*this, c);
@@ -120,11 +123,13 @@ Expected<PostgresPool::Lease> PostgresPool::acquire() {
   return Lease(*this, *c);
 }
 
-void PostgresPool::release(PGconn* connection, bool broken) {
+void PostgresPool::release(Connection* connection, bool broken) {
   std::lock_guard lock(mutex_);
   --in_use_;
-  if (broken || PQstatus(connection) != CONNECTION_OK || PQtransactionStatus(connection) != PQTRANS_IDLE) {
-    PQfinish(connection);
+  if (broken || PQstatus(connection->pg) != CONNECTION_OK ||
+      PQtransactionStatus(connection->pg) != PQTRANS_IDLE) {
+    PQfinish(connection->pg);
+    delete connection;
     --open_;
   } else {
     idle_.push_back(connection);
@@ -138,24 +143,40 @@ PostgresPool::Lease::~Lease() {
 
 Expected<PgRows> PostgresPool::Lease::run(const char* sql,
                                           const std::vector<std::optional<std::string>>& params) {
+  PGconn* pg = connection_->pg;
   std::vector<const char*> values;
   values.reserve(params.size());
   for (const auto& p : params) values.push_back(p ? p->c_str() : nullptr);
   const auto start = Clock::now();
-  // Without parameters, the simple protocol: it takes several statements (a migration) at once.
-  PGresult* result = values.empty() ? PQexec(connection_, sql)
-                                    : PQexecParams(connection_, sql, static_cast<int>(values.size()), nullptr,
-                                                   values.data(), nullptr, nullptr, 0);
+  PGresult* result = nullptr;
+  if (values.empty()) {
+    result = PQexec(pg, sql);  // the simple protocol: it takes several statements (a migration) at once
+  } else {
+    auto [it, added] = connection_->prepared.try_emplace(sql, "");
+    if (added) {
+      it->second = "mpseq_" + std::to_string(connection_->prepared.size());
+      PGresult* prepared = PQprepare(pg, it->second.c_str(), sql, static_cast<int>(values.size()), nullptr);
+      if (PQresultStatus(prepared) != PGRES_COMMAND_OK) {
+        connection_->prepared.erase(it);
+        result = prepared;  // reported below like any failed statement
+      } else {
+        PQclear(prepared);
+      }
+    }
+    if (!result)
+      result = PQexecPrepared(pg, it->second.c_str(), static_cast<int>(values.size()), values.data(), nullptr,
+                              nullptr, 0);
+  }
   if (pool_->options_.observe_query)
     pool_->options_.observe_query(std::chrono::duration<double>(Clock::now() - start).count());
   PgRows rows(result);
   const auto status = PQresultStatus(result);
   if (status == PGRES_COMMAND_OK || status == PGRES_TUPLES_OK) return rows;
   const char* sqlstate = result ? PQresultErrorField(result, PG_DIAG_SQLSTATE) : nullptr;
-  const std::string message = trimmed(PQerrorMessage(connection_));
-  if (PQstatus(connection_) != CONNECTION_OK || server_side(sqlstate)) {
-    broken_ = PQstatus(connection_) != CONNECTION_OK;
-    if (!broken_) PQclear(PQexec(connection_, "ROLLBACK"));  // leaves the connection reusable
+  const std::string message = trimmed(PQerrorMessage(pg));
+  if (PQstatus(pg) != CONNECTION_OK || server_side(sqlstate)) {
+    broken_ = PQstatus(pg) != CONNECTION_OK;
+    if (!broken_) PQclear(PQexec(pg, "ROLLBACK"));  // leaves the connection reusable
     return unavailable(message);
   }
   return Error{ErrorCode::internal, "database: " + message, {}};

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/core/expected.hpp"
@@ -59,6 +60,13 @@ struct PoolStats {
 };
 
 class PostgresPool {
+  // A connection and the statements prepared on it (by their text): each statement is parsed and
+  // planned once per connection rather than once per call.
+  struct Connection {
+    PGconn* pg = nullptr;
+    std::unordered_map<std::string, std::string> prepared;
+  };
+
  public:
   explicit PostgresPool(PostgresPoolOptions options);
   ~PostgresPool();
@@ -69,7 +77,7 @@ class PostgresPool {
   // or closed when a statement found it broken.
   class Lease {
    public:
-    Lease(PostgresPool& pool, PGconn* connection) : pool_(&pool), connection_(connection) {}
+    Lease(PostgresPool& pool, Connection* connection) : pool_(&pool), connection_(connection) {}
     Lease(Lease&& other) noexcept
         : pool_(other.pool_), connection_(other.connection_), broken_(other.broken_) {
       other.connection_ = nullptr;
@@ -83,7 +91,7 @@ class PostgresPool {
 
    private:
     PostgresPool* pool_;
-    PGconn* connection_;
+    Connection* connection_;
     bool broken_ = false;
   };
 
@@ -93,13 +101,13 @@ class PostgresPool {
   PoolStats stats() const;
 
  private:
-  Expected<PGconn*> connect();
-  void release(PGconn* connection, bool broken);
+  Expected<Connection*> connect();
+  void release(Connection* connection, bool broken);
 
   PostgresPoolOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable returned_;
-  std::vector<PGconn*> idle_;
+  std::vector<Connection*> idle_;
   std::size_t open_ = 0;
   std::size_t in_use_ = 0;
   // Reconnect backoff: no attempt before retry_at_ once an attempt failed.
