@@ -5,6 +5,9 @@
 #include <map>
 #include <set>
 
+#include "engine/grammar/expression_evaluator.hpp"
+#include "engine/grammar/expression_parser.hpp"
+#include "engine/grammar/type_check.hpp"
 #include "engine/grammar/validation.hpp"
 
 namespace mpseq::grammar {

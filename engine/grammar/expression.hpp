@@ -5,47 +5,21 @@
 // kMaxExpressionNodes nodes evaluated once, so its time is bounded by its size. Integer arithmetic is
 // checked (overflow and division by zero are errors, never undefined behaviour); real results must
 // be finite.
+//
+// This file holds the expression tree; expression_parser.hpp reads it from text, type_check.hpp types
+// it, constant_folding.hpp refuses constant parts that always fail, expression_evaluator.hpp runs it.
 #include <cstddef>
 #include <cstdint>
-#include <functional>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
-#include "engine/core/expected.hpp"
+#include "engine/grammar/value.hpp"
 
 namespace mpseq::grammar {
 
 inline constexpr std::size_t kMaxExpressionBytes = 1024;
 inline constexpr std::size_t kMaxExpressionNodes = 256;
 inline constexpr std::size_t kMaxExpressionNesting = 32;  // parentheses and operators within each other
-
-enum class ValueType : std::uint8_t { integer, real, boolean };
-
-// "int", "real", "bool": the names the notation and JSON use.
-const char* to_string(ValueType type);
-std::optional<ValueType> value_type_named(std::string_view name);
-
-struct Value {
-  ValueType type = ValueType::integer;
-  std::int64_t i = 0;
-  double r = 0.0;
-  bool b = false;
-
-  static Value integer(std::int64_t v) { return Value{ValueType::integer, v, 0.0, false}; }
-  static Value real(double v) { return Value{ValueType::real, 0, v, false}; }
-  static Value boolean(bool v) { return Value{ValueType::boolean, 0, 0.0, v}; }
-  double as_real() const { return type == ValueType::integer ? static_cast<double>(i) : r; }
-  bool operator==(const Value& o) const;
-};
-
-// A value as the notation writes it: 3, -2, 0.5, 1e+30, true. Reals always show a '.' or an
-// exponent so they read back as reals.
-std::string format_value(const Value& v);
-
-// A literal of the given type ("3", "-2.5", "true"); ints are accepted where a real is wanted.
-std::optional<Value> parse_value(std::string_view text, ValueType type);
 
 // An attribute reference: `occurrence.attribute`, split at the last '.'.
 struct Reference {
@@ -100,24 +74,7 @@ struct ExpressionProblem {
   std::string message;
 };
 
-// Parses; a syntax error or a limit is an ExpressionProblem at its offset.
-struct ParsedExpression {
-  std::optional<Expression> expression;
-  ExpressionProblem problem;  // when !expression
-};
-ParsedExpression parse_expression(std::string_view text);
-
-// Sets every node's type, given each reference's type (nothing, with the reason in `why`, for a
-// reference that names no attribute or cannot be read there). Then evaluates the constant parts: one
-// that overflows or divides by zero is refused here, before the grammar is ever used. Returns the
-// first problem.
-using ReferenceTypes = std::function<std::optional<ValueType>(const Reference&, std::string& why)>;
-std::optional<ExpressionProblem> type_check(Expression& expression, const ReferenceTypes& types);
-
-// Evaluates a type-checked expression. References read their values through `value_of` (by index
-// into Expression::references). Errors (division by zero, overflow, a non-finite real) name the
-// operation and its offset.
-using ReferenceValues = std::function<Value(std::uint32_t reference)>;
-Expected<Value> evaluate(const Expression& expression, const ReferenceValues& value_of);
+// The operator as the notation spells it ("+", "and", "min"); "?" for literals and references.
+const char* operator_text(ExpressionNode::Op op);
 
 }  // namespace mpseq::grammar

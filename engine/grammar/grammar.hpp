@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/core/expected.hpp"
-#include "engine/grammar/expression.hpp"
+#include "engine/grammar/value.hpp"
 
 namespace mpseq::grammar {
 
@@ -54,7 +54,9 @@ struct AttributeAssignment {
   std::string expression;  // "A1.max_depth - 1"
   Location where;          // of the target
   Location where_expression;
-  bool operator==(const AttributeAssignment& o) const { return target == o.target && expression == o.expression; }
+  bool operator==(const AttributeAssignment& o) const {
+    return target == o.target && expression == o.expression;
+  }
 };
 
 struct AttributeCondition {
@@ -67,20 +69,21 @@ struct RuleSpec {
   std::string lhs;
   std::vector<std::string> rhs;
   double p = 1.0;
-  Location where;       // of the rule as a whole
-  Location where_p;     // of its probability
+  Location where;                                  // of the rule as a whole
+  Location where_p;                                // of its probability
   std::vector<AttributeAssignment> assignments{};  // user attributes, in the order written
   std::vector<AttributeCondition> conditions{};
   bool operator==(const RuleSpec& o) const {
-    return lhs == o.lhs && rhs == o.rhs && p == o.p && assignments == o.assignments && conditions == o.conditions;
+    return lhs == o.lhs && rhs == o.rhs && p == o.p && assignments == o.assignments &&
+           conditions == o.conditions;
   }
 };
 
 struct GrammarSpec {
   std::string name;
-  std::vector<std::string> start;                      // empty: the notation's default applies
-  std::vector<RuleSpec> rules;                         // in the order written
-  std::map<std::string, TerminalAttributes> terminals; // only those with explicit attributes
+  std::vector<std::string> start;                       // empty: the notation's default applies
+  std::vector<RuleSpec> rules;                          // in the order written
+  std::map<std::string, TerminalAttributes> terminals;  // only those with explicit attributes
   std::map<std::string, Location> terminal_where;
   Location where_start;
   std::vector<AttributeDeclaration> attributes{};  // user attributes, in the order declared

@@ -1,6 +1,9 @@
 // The expression language of user attributes: parsing with offsets, type checking, checked
 // arithmetic, and the bounds that keep every expression small and finite.
 #include "engine/grammar/expression.hpp"
+#include "engine/grammar/expression_evaluator.hpp"
+#include "engine/grammar/expression_parser.hpp"
+#include "engine/grammar/type_check.hpp"
 
 #include "engine/core/random.hpp"
 
