@@ -23,6 +23,8 @@ struct NeedsB {
   struct Step {
     std::string name;
   };
+  explicit NeedsB(const grammar::Grammar& grammar) : g(grammar) {}
+
   const grammar::Grammar& g;
   std::size_t spend_left = 1'000'000;
   std::vector<std::string> ran;
@@ -58,7 +60,7 @@ TEST(DerivationSearch, FirstSkipsFailingTerminalsAndUnacceptedDerivations) {
   const std::vector<grammar::SymbolId> roots{*g->find("S")};
   std::map<std::string, int> seen;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
-    NeedsB scheme{*g};
+    NeedsB scheme(*g);
     Search<NeedsB> search(*g, SearchOptions{}, scheme);
     Random rng = Random::stream(seed, 0);
     Search<NeedsB>::Partial found;
@@ -79,7 +81,7 @@ TEST(DerivationSearch, FirstSkipsFailingTerminalsAndUnacceptedDerivations) {
 TEST(DerivationSearch, BestGivesTheAcceptedSequencesMostProbableFirst) {
   auto g = testing::make_grammar(kTwo);
   const std::vector<grammar::SymbolId> roots{*g->find("S")};
-  NeedsB scheme{*g};
+  NeedsB scheme(*g);
   Search<NeedsB> search(*g, SearchOptions{}, scheme);
   std::vector<Search<NeedsB>::Partial> found;
   ASSERT_EQ(search.best(5, roots, {}, found), Search<NeedsB>::Outcome::exhausted);  // only three exist
@@ -96,7 +98,9 @@ TEST(DerivationSearch, BestGivesTheAcceptedSequencesMostProbableFirst) {
   ASSERT_EQ(found.size(), expected.size());
   for (std::size_t i = 0; i < found.size(); ++i) {
     EXPECT_DOUBLE_EQ(std::exp(found[i].logp), expected[i].first);
-    if (i > 0) EXPECT_GE(found[i - 1].logp, found[i].logp);
+    if (i > 0) {
+      EXPECT_GE(found[i - 1].logp, found[i].logp);
+    }
   }
   std::vector<std::string> got, want;
   for (std::size_t i = 0; i < found.size(); ++i) {
@@ -111,7 +115,7 @@ TEST(DerivationSearch, BestGivesTheAcceptedSequencesMostProbableFirst) {
 TEST(DerivationSearch, TheSchemesBudgetStopsTheSearch) {
   auto g = testing::make_grammar(kTwo);
   const std::vector<grammar::SymbolId> roots{*g->find("S")};
-  NeedsB scheme{*g};
+  NeedsB scheme(*g);
   scheme.spend_left = 2;  // S and the first A: the second A's choice is refused
   Search<NeedsB> search(*g, SearchOptions{}, scheme);
   Random rng(1);
@@ -124,7 +128,7 @@ TEST(DerivationSearch, TheDepthBoundCutsAndSaysSo) {
   // Five s's need five levels of S; three are allowed.
   auto g = testing::make_grammar("S -> s S (0.9) | s (0.1)\n");
   const std::vector<grammar::SymbolId> roots{*g->find("S")};
-  NeedsB scheme{*g};
+  NeedsB scheme(*g);
   SearchOptions options;
   options.max_depth = 3;
   Search<NeedsB> search(*g, options, scheme);
@@ -141,7 +145,7 @@ TEST(DerivationSearch, TheDepthBoundCutsAndSaysSo) {
 TEST(DerivationSearch, TheNodeBoundStopsAWideTree) {
   auto g = testing::make_grammar("S -> A A A A (1.0)\nA -> b b b (1.0)\n");
   const std::vector<grammar::SymbolId> roots{*g->find("S")};
-  NeedsB scheme{*g};
+  NeedsB scheme(*g);
   SearchOptions options;
   options.max_nodes = 10;  // S, four A's, then three more per A: 17
   Search<NeedsB> search(*g, options, scheme);
