@@ -178,6 +178,7 @@ int serve(ServerConfig config) {
   }
   for (const auto& dir : config.preload) preload(*store, dir);
   service.attach_store(store.get());
+  if (runner) runner->start();
   service.set_readiness(Readiness::ready);
   log_lifecycle("ready", {{"port", *port}});
 

@@ -31,8 +31,10 @@ SharedJobRunner::SharedJobRunner(SharedJobQueue& queue, Metrics& metrics, std::c
       lease_(lease),
       owner_(owner_name()),
       has_room_(std::move(has_room)),
-      start_(std::move(start)) {
-  thread_ = std::thread([this] { loop(); });
+      start_(std::move(start)) {}
+
+void SharedJobRunner::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { loop(); });
 }
 
 SharedJobRunner::~SharedJobRunner() {
@@ -41,7 +43,7 @@ SharedJobRunner::~SharedJobRunner() {
     stopping_ = true;
   }
   wake_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 void SharedJobRunner::wake() {

@@ -29,6 +29,8 @@ class SharedJobRunner {
   SharedJobRunner(const SharedJobRunner&) = delete;
   SharedJobRunner& operator=(const SharedJobRunner&) = delete;
 
+  // Starts claiming: after the service has its store, since a claimed job runs at once.
+  void start();
   SharedJobQueue& queue() { return queue_; }
   // A job was queued: look now rather than at the next poll.
   void wake();
