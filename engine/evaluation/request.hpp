@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/clock.hpp"
 #include "engine/primitives/point.hpp"
 #include "engine/primitives/primitive.hpp"
 
@@ -51,13 +52,15 @@ struct Request {
   Options options;
 };
 
-// How the caller can watch and stop an evaluation, and what it keeps between evaluations. All may
-// be null.
+// How the caller can watch and stop an evaluation, what it keeps between evaluations, and the clock
+// it runs on. All may be null (a null clock is steady_clock()).
 struct Control {
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<std::uint64_t>* progress = nullptr;  // symbol evaluations so far
   // Reach, conditioning and trajectories answered before (same bits as computing them again).
   primitives::AdaptationCache* adaptations = nullptr;
+  // The time deadline_ms and elapsed_ms are measured on; the engine reads no other clock.
+  const Clock* clock = &steady_clock();
 };
 
 }  // namespace mpseq::evaluation

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/clock.hpp"
 #include "engine/core/expected.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/induction/connectibility.hpp"
@@ -25,10 +26,10 @@ const char* to_string(SearchKind kind);
 struct InductionOptions {
   ScoreOptions score{};
   SearchKind search = SearchKind::beam_then_mcmc;
-  std::size_t beam_width = 3;          // grammars kept per level
-  std::size_t expansions = 3;          // chunks, and as many merges, of each kept grammar scored with EM per level
-  std::size_t patience = 4;            // beam levels without a better grammar before it stops
-  std::size_t mcmc_steps = 200;        // Metropolis–Hastings proposals after (or instead of) the beam
+  std::size_t beam_width = 3;    // grammars kept per level
+  std::size_t expansions = 3;    // chunks, and as many merges, of each kept grammar scored with EM per level
+  std::size_t patience = 4;      // beam levels without a better grammar before it stops
+  std::size_t mcmc_steps = 200;  // Metropolis–Hastings proposals after (or instead of) the beam
   std::size_t mcmc_patience = 100;     // proposals without a better grammar before MCMC stops
   double temperature = 1.0;            // the MH acceptance divides score differences by it
   std::size_t max_proposals = 20'000;  // grammars scored with EM, in all: the hard bound
@@ -40,9 +41,10 @@ struct InductionOptions {
 // What the caller gives the run besides its inputs: cancellation, progress, a deadline.
 struct InductionControl {
   const std::atomic<bool>* cancel = nullptr;
-  std::atomic<std::uint64_t>* proposals = nullptr;  // proposals scored so far
-  std::atomic<double>* best_score = nullptr;        // the best score so far
-  std::optional<std::chrono::steady_clock::time_point> deadline;
+  std::atomic<std::uint64_t>* proposals = nullptr;                // proposals scored so far
+  std::atomic<double>* best_score = nullptr;                      // the best score so far
+  std::optional<std::chrono::steady_clock::time_point> deadline;  // on `clock`
+  const Clock* clock = &steady_clock();  // the engine reads no other clock (null: steady_clock())
 };
 
 struct InductionReport {

@@ -50,7 +50,8 @@ bool SearchContext::exhausted() {
     stopped_ = "cancelled";
   else if (report_.proposals >= options_.max_proposals)
     stopped_ = "max_proposals";
-  else if (control_.deadline && std::chrono::steady_clock::now() > *control_.deadline)
+  else if (control_.deadline &&
+           (control_.clock ? *control_.clock : steady_clock()).now() > *control_.deadline)
     stopped_ = "deadline";
   return !stopped_.empty();
 }
