@@ -231,46 +231,7 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
 
   result.stats.evaluations = budget.evaluations();
   budget.publish();
-  const std::string progress = std::to_string(result.stats.evaluations) + " symbol evaluations, " +
-                               std::to_string(result.stats.derivations) + " complete derivations checked, " +
-                               "the deepest reaching level " + std::to_string(result.stats.deepest);
-  const std::string found =
-      request.mode == Mode::sample
-          ? std::to_string(result.draws_completed) + " of " + std::to_string(request.n) + " draws done"
-          : std::to_string(result.sequences.size()) + " sequence(s) found";
-  const std::string most_specific = result.failures.empty() ? std::string()
-                                                            : " Most specific failure so far: " +
-                                                                  Explanation::summarise(result.failures, 1);
-  switch (result.status) {
-    case Status::solved:
-      break;
-    case Status::unsolvable:
-      result.reason = "No sequence satisfies the request. " + Explanation::summarise(result.failures);
-      break;
-    case Status::budget_exhausted:
-      switch (result.bound) {
-        case Bound::max_evaluations:
-          result.reason = "Stopped at the bound of " + std::to_string(request.options.max_evaluations) +
-                          " symbol evaluations (max_evaluations) after " + progress + "; " + found + "." +
-                          most_specific;
-          break;
-        case Bound::deadline:
-          result.reason = "Stopped at the deadline of " +
-                          std::to_string(static_cast<long long>(request.options.deadline_ms)) +
-                          " ms (deadline_ms) after " + progress + "; " + found + "." + most_specific;
-          break;
-        case Bound::cancelled:
-          result.reason = "Cancelled by the caller after " + progress + "; " + found + "." + most_specific;
-          break;
-        default:
-          result.reason = "No sequence within the recursion bound of " +
-                          std::to_string(request.options.max_depth) +
-                          " levels (max_depth) satisfies the request; a deeper search might (" + progress +
-                          ")." + most_specific;
-          break;
-      }
-      break;
-  }
+  result.reason = Explanation::reason(result, request);
   result.stats.elapsed_ms = budget.elapsed_ms();
   return result;
 }

@@ -155,8 +155,8 @@ void Explanation::attribute_failed(grammar::SymbolId nonterminal, const std::str
                                    std::uint32_t progress, const SymbolPath& path) {
   auto [it, fresh] = attribute_reasons_.try_emplace(reason, static_cast<int>(attribute_reasons_.size()));
   (void)fresh;
-  Failure& f = entry({6, static_cast<int>(nonterminal), it->second, 0, 0}, Failure::Assertion::attribute_condition,
-                     progress, path);
+  Failure& f = entry({6, static_cast<int>(nonterminal), it->second, 0, 0},
+                     Failure::Assertion::attribute_condition, progress, path);
   f.terminal = grammar_.symbol_name(nonterminal);
   f.label = reason;
 }
@@ -261,6 +261,43 @@ std::string Explanation::summarise(const std::vector<Failure>& failures, std::si
   if (failures.size() > at_most)
     out += " (" + std::to_string(failures.size() - at_most) + " more failed checks in the details.)";
   return out;
+}
+
+std::string Explanation::reason(const Result& result, const Request& request) {
+  const std::string progress = std::to_string(result.stats.evaluations) + " symbol evaluations, " +
+                               std::to_string(result.stats.derivations) + " complete derivations checked, " +
+                               "the deepest reaching level " + std::to_string(result.stats.deepest);
+  const std::string found =
+      request.mode == Mode::sample
+          ? std::to_string(result.draws_completed) + " of " + std::to_string(request.n) + " draws done"
+          : std::to_string(result.sequences.size()) + " sequence(s) found";
+  const std::string most_specific = result.failures.empty() ? std::string()
+                                                            : " Most specific failure so far: " +
+                                                                  Explanation::summarise(result.failures, 1);
+  switch (result.status) {
+    case Status::solved:
+      return {};
+    case Status::unsolvable:
+      return "No sequence satisfies the request. " + Explanation::summarise(result.failures);
+    case Status::budget_exhausted:
+      switch (result.bound) {
+        case Bound::max_evaluations:
+          return "Stopped at the bound of " + std::to_string(request.options.max_evaluations) +
+                 " symbol evaluations (max_evaluations) after " + progress + "; " + found + "." +
+                 most_specific;
+        case Bound::deadline:
+          return "Stopped at the deadline of " +
+                 std::to_string(static_cast<long long>(request.options.deadline_ms)) +
+                 " ms (deadline_ms) after " + progress + "; " + found + "." + most_specific;
+        case Bound::cancelled:
+          return "Cancelled by the caller after " + progress + "; " + found + "." + most_specific;
+        default:
+          return "No sequence within the recursion bound of " + std::to_string(request.options.max_depth) +
+                 " levels (max_depth) satisfies the request; a deeper search might (" + progress + ")." +
+                 most_specific;
+      }
+  }
+  return {};
 }
 
 }  // namespace mpseq::evaluation

@@ -45,6 +45,10 @@ class Explanation {
   std::vector<Failure> failures() const;
   // The reason of an unsolvable result: the most specific failures as sentences.
   static std::string summarise(const std::vector<Failure>& failures, std::size_t at_most = 3);
+  // Result::reason: why an unsolvable result found nothing (its most specific failures), or which
+  // bound stopped the search, after how much work, with the most specific failure so far. Empty when
+  // solved.
+  static std::string reason(const Result& result, const Request& request);
 
  private:
   using Key = std::tuple<int, int, int, int, int>;
