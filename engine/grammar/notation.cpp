@@ -96,7 +96,8 @@ class LineReader {
 struct Failure {};
 
 constexpr std::size_t kMaxStatements = 256;      // assignments, and conditions, of one rule
-constexpr std::size_t kMaxDeclarations = 65536;  // attribute declarations of a grammar  // abandons the rest of a line once its problem is recorded
+constexpr std::size_t kMaxDeclarations = 65536;  // attribute declarations of a grammar  // abandons the rest
+                                                 // of a line once its problem is recorded
 
 class NotationParser {
  public:
@@ -222,7 +223,8 @@ class NotationParser {
       const std::string body_where = in.where();
       std::string_view body = in.rest();
       if (body.empty() || body.back() != ')')
-        fail(in.where(open), "a condition reads 'cond(EXPRESSION)'; the ')' at the end of the line is missing");
+        fail(in.where(open),
+             "a condition reads 'cond(EXPRESSION)'; the ')' at the end of the line is missing");
       body.remove_suffix(1);
       while (!body.empty() && is_space(body.back())) body.remove_suffix(1);
       if (body.empty()) fail(body_where, "empty condition; write one such as cond(A.n > 0)");
@@ -310,146 +312,155 @@ class NotationParser {
   void read_directive(LineReader& in) {
     const std::string where = in.where();
     std::string_view directive = in.word();
-    if (directive == "@name") {
-      if (name_where_.size()) fail(where, "the name is declared twice (first at " + name_where_ + ")");
-      name_where_ = where;
-      in.skip_space();
+    if (directive == "@name") return read_name(in, where);
+    if (directive == "@start") return read_start(in, where);
+    if (directive == "@terminal") return read_terminal(in);
+    if (directive == "@attribute") return read_attribute(in, where);
+    fail(where,
+         "unknown directive '" + std::string(directive) + "'; known: @name, @start, @terminal, @attribute");
+  }
+
+  // @name NAME
+  void read_name(LineReader& in, const std::string& where) {
+    if (name_where_.size()) fail(where, "the name is declared twice (first at " + name_where_ + ")");
+    name_where_ = where;
+    in.skip_space();
+    const std::string at = in.where();
+    std::string_view name = in.word();
+    if (name.empty()) fail(at, "@name needs a name, as in '@name tictactoe'");
+    if (auto defect = name_defect(name); !defect.empty())
+      fail(at, "grammar name '" + std::string(name) + "' " + std::string(defect));
+    if (!in.at_end()) fail(in.where(), "@name takes one name; found more after it");
+    spec_.name = std::string(name);
+  }
+
+  // @start SYMBOL ...
+  void read_start(LineReader& in, const std::string& where) {
+    if (start_declared_)
+      fail(where, "the start symbols are declared twice (first at " + spec_.where_start + ")");
+    start_declared_ = true;
+    in.skip_space();
+    spec_.where_start = in.where();
+    std::set<std::string> seen;
+    while (!in.at_end()) {
       const std::string at = in.where();
-      std::string_view name = in.word();
-      if (name.empty()) fail(at, "@name needs a name, as in '@name tictactoe'");
-      if (auto defect = name_defect(name); !defect.empty())
-        fail(at, "grammar name '" + std::string(name) + "' " + std::string(defect));
-      if (!in.at_end()) fail(in.where(), "@name takes one name; found more after it");
-      spec_.name = std::string(name);
-      return;
-    }
-    if (directive == "@start") {
-      if (start_declared_)
-        fail(where, "the start symbols are declared twice (first at " + spec_.where_start + ")");
-      start_declared_ = true;
-      in.skip_space();
-      spec_.where_start = in.where();
-      std::set<std::string> seen;
-      while (!in.at_end()) {
-        const std::string at = in.where();
-        std::string s = checked_name(in, "a start symbol");
-        if (!seen.insert(s).second)
-          note(at, "start symbol '" + s + "' is listed twice");
-        else
-          spec_.start.push_back(s);
-        if (spec_.start.size() > limits::kMaxStartSymbols) {
-          limit_hit_ = true;
-          fail(at, "more than " + std::to_string(limits::kMaxStartSymbols) + " start symbols");
-        }
-        if (!in.at_end() && !is_name_char(in.peek()))
-          fail(in.where(), "unexpected " + in.what_is_here() + " in @start; separate symbols with spaces");
-      }
-      if (spec_.start.empty()) fail(where, "@start needs at least one symbol, as in '@start START'");
-      return;
-    }
-    if (directive == "@terminal") {
-      in.skip_space();
-      const std::string at = in.where();
-      std::string name = checked_name(in, "a terminal");
-      if (spec_.terminals.count(name))
-        fail(at,
-             "attributes of '" + name + "' are declared twice (first at " + spec_.terminal_where[name] + ")");
-      TerminalAttributes attributes{name, {}};
-      bool has_primitive = false, has_keywords = false;
-      while (!in.at_end()) {
-        const std::string key_at = in.where();
-        std::string_view item = in.word();
-        auto eq = item.find('=');
-        std::string_view key = item.substr(0, eq);
-        std::string_view value = eq == std::string_view::npos ? std::string_view() : item.substr(eq + 1);
-        if (eq == std::string_view::npos)
-          fail(key_at, "expected 'primitive=NAME' or 'keywords=a,b' after the terminal, found '" +
-                           std::string(item) + "'");
-        if (key == "primitive") {
-          if (has_primitive) fail(key_at, "primitive is given twice");
-          has_primitive = true;
-          if (auto defect = name_defect(value); !defect.empty())
-            fail(key_at, "primitive name '" + std::string(value) + "' " + std::string(defect));
-          attributes.primitive = std::string(value);
-        } else if (key == "keywords") {
-          if (has_keywords) fail(key_at, "keywords are given twice");
-          has_keywords = true;
-          if (value.empty()) fail(key_at, "empty keyword list; leave 'keywords=' out when there are none");
-          std::size_t from = 0;
-          for (;;) {
-            auto comma = value.find(',', from);
-            std::string_view k =
-                value.substr(from, comma == std::string_view::npos ? value.npos : comma - from);
-            if (auto defect = name_defect(k); !defect.empty())
-              fail(key_at, "keyword '" + std::string(k) + "' " + std::string(defect) +
-                               " (separate keywords with commas, no spaces)");
-            attributes.keywords.emplace_back(k);
-            if (attributes.keywords.size() > limits::kMaxKeywords) {
-              limit_hit_ = true;
-              fail(key_at, "more than " + std::to_string(limits::kMaxKeywords) + " keywords");
-            }
-            if (comma == std::string_view::npos) break;
-            from = comma + 1;
-          }
-        } else {
-          fail(key_at, "unknown terminal attribute '" + std::string(key) + "'; known: primitive, keywords");
-        }
-      }
-      spec_.terminals[name] = std::move(attributes);
-      spec_.terminal_where[name] = at;
-      return;
-    }
-    if (directive == "@attribute") {
-      AttributeDeclaration d;
-      d.where = where;
-      in.skip_space();
-      d.symbol = checked_name(in, "a nonterminal");
-      in.skip_space();
-      const std::string direction_at = in.where();
-      std::string_view direction = in.word();
-      if (direction == "inherited")
-        d.direction = AttributeDirection::inherited;
-      else if (direction == "synthesized")
-        d.direction = AttributeDirection::synthesized;
+      std::string s = checked_name(in, "a start symbol");
+      if (!seen.insert(s).second)
+        note(at, "start symbol '" + s + "' is listed twice");
       else
-        fail(direction_at, "expected 'inherited' or 'synthesized', found '" + std::string(direction) +
-                               "'; a declaration reads '@attribute A inherited int max_depth = 3'");
-      in.skip_space();
-      const std::string type_at = in.where();
-      std::string_view type = in.word();
-      auto t = value_type_named(type);
-      if (!t) fail(type_at, "expected a type (int, real or bool), found '" + std::string(type) + "'");
-      d.type = *t;
-      in.skip_space();
-      const std::string name_at = in.where();
-      std::string_view name = in.name();
-      if (name.empty() || name.find('.') != std::string_view::npos || name.find('-') != std::string_view::npos ||
-          (name.front() >= '0' && name.front() <= '9') || name.size() > 64)
-        fail(name_at, "expected an attribute name (letters, digits and '_', starting with a letter or '_')");
-      d.name = std::string(name);
-      if (!in.at_end()) {
-        if (in.peek() != '=') fail(in.where(), "expected '= VALUE' or the end of the line after the name");
-        in.advance();
-        in.skip_space();
-        const std::string value_at = in.where();
-        std::string_view value = in.word();
-        auto v = parse_value(value, d.type);
-        if (!v)
-          fail(value_at, "'" + std::string(value) + "' is not " +
-                             (d.type == ValueType::integer ? "an int" : std::string("a ") + to_string(d.type)) +
-                             " value");
-        d.initial = *v;
-        if (!in.at_end()) fail(in.where(), "unexpected text after the initial value");
-      }
-      if (spec_.attributes.size() >= kMaxDeclarations) {
+        spec_.start.push_back(s);
+      if (spec_.start.size() > limits::kMaxStartSymbols) {
         limit_hit_ = true;
-        fail(where, "more than " + std::to_string(kMaxDeclarations) + " attribute declarations");
+        fail(at, "more than " + std::to_string(limits::kMaxStartSymbols) + " start symbols");
       }
-      spec_.attributes.push_back(std::move(d));
-      return;
+      if (!in.at_end() && !is_name_char(in.peek()))
+        fail(in.where(), "unexpected " + in.what_is_here() + " in @start; separate symbols with spaces");
     }
-    fail(where, "unknown directive '" + std::string(directive) +
-                    "'; known: @name, @start, @terminal, @attribute");
+    if (spec_.start.empty()) fail(where, "@start needs at least one symbol, as in '@start START'");
+  }
+
+  // @terminal NAME primitive=P keywords=a,b
+  void read_terminal(LineReader& in) {
+    in.skip_space();
+    const std::string at = in.where();
+    std::string name = checked_name(in, "a terminal");
+    if (spec_.terminals.count(name))
+      fail(at,
+           "attributes of '" + name + "' are declared twice (first at " + spec_.terminal_where[name] + ")");
+    TerminalAttributes attributes{name, {}};
+    bool has_primitive = false, has_keywords = false;
+    while (!in.at_end()) {
+      const std::string key_at = in.where();
+      std::string_view item = in.word();
+      auto eq = item.find('=');
+      std::string_view key = item.substr(0, eq);
+      std::string_view value = eq == std::string_view::npos ? std::string_view() : item.substr(eq + 1);
+      if (eq == std::string_view::npos)
+        fail(key_at, "expected 'primitive=NAME' or 'keywords=a,b' after the terminal, found '" +
+                         std::string(item) + "'");
+      if (key == "primitive") {
+        if (has_primitive) fail(key_at, "primitive is given twice");
+        has_primitive = true;
+        if (auto defect = name_defect(value); !defect.empty())
+          fail(key_at, "primitive name '" + std::string(value) + "' " + std::string(defect));
+        attributes.primitive = std::string(value);
+      } else if (key == "keywords") {
+        if (has_keywords) fail(key_at, "keywords are given twice");
+        has_keywords = true;
+        if (value.empty()) fail(key_at, "empty keyword list; leave 'keywords=' out when there are none");
+        std::size_t from = 0;
+        for (;;) {
+          auto comma = value.find(',', from);
+          std::string_view k =
+              value.substr(from, comma == std::string_view::npos ? value.npos : comma - from);
+          if (auto defect = name_defect(k); !defect.empty())
+            fail(key_at, "keyword '" + std::string(k) + "' " + std::string(defect) +
+                             " (separate keywords with commas, no spaces)");
+          attributes.keywords.emplace_back(k);
+          if (attributes.keywords.size() > limits::kMaxKeywords) {
+            limit_hit_ = true;
+            fail(key_at, "more than " + std::to_string(limits::kMaxKeywords) + " keywords");
+          }
+          if (comma == std::string_view::npos) break;
+          from = comma + 1;
+        }
+      } else {
+        fail(key_at, "unknown terminal attribute '" + std::string(key) + "'; known: primitive, keywords");
+      }
+    }
+    spec_.terminals[name] = std::move(attributes);
+    spec_.terminal_where[name] = at;
+  }
+
+  // @attribute SYMBOL inherited|synthesized TYPE NAME [= VALUE]
+  void read_attribute(LineReader& in, const std::string& where) {
+    AttributeDeclaration d;
+    d.where = where;
+    in.skip_space();
+    d.symbol = checked_name(in, "a nonterminal");
+    in.skip_space();
+    const std::string direction_at = in.where();
+    std::string_view direction = in.word();
+    if (direction == "inherited")
+      d.direction = AttributeDirection::inherited;
+    else if (direction == "synthesized")
+      d.direction = AttributeDirection::synthesized;
+    else
+      fail(direction_at, "expected 'inherited' or 'synthesized', found '" + std::string(direction) +
+                             "'; a declaration reads '@attribute A inherited int max_depth = 3'");
+    in.skip_space();
+    const std::string type_at = in.where();
+    std::string_view type = in.word();
+    auto t = value_type_named(type);
+    if (!t) fail(type_at, "expected a type (int, real or bool), found '" + std::string(type) + "'");
+    d.type = *t;
+    in.skip_space();
+    const std::string name_at = in.where();
+    std::string_view name = in.name();
+    if (name.empty() || name.find('.') != std::string_view::npos ||
+        name.find('-') != std::string_view::npos || (name.front() >= '0' && name.front() <= '9') ||
+        name.size() > 64)
+      fail(name_at, "expected an attribute name (letters, digits and '_', starting with a letter or '_')");
+    d.name = std::string(name);
+    if (!in.at_end()) {
+      if (in.peek() != '=') fail(in.where(), "expected '= VALUE' or the end of the line after the name");
+      in.advance();
+      in.skip_space();
+      const std::string value_at = in.where();
+      std::string_view value = in.word();
+      auto v = parse_value(value, d.type);
+      if (!v)
+        fail(value_at, "'" + std::string(value) + "' is not " +
+                           (d.type == ValueType::integer ? "an int" : std::string("a ") + to_string(d.type)) +
+                           " value");
+      d.initial = *v;
+      if (!in.at_end()) fail(in.where(), "unexpected text after the initial value");
+    }
+    if (spec_.attributes.size() >= kMaxDeclarations) {
+      limit_hit_ = true;
+      fail(where, "more than " + std::to_string(kMaxDeclarations) + " attribute declarations");
+    }
+    spec_.attributes.push_back(std::move(d));
   }
 
   GrammarSpec spec_;
