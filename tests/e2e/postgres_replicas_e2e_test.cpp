@@ -187,6 +187,27 @@ TEST_F(PostgresReplicas, WhenTheReplicaRunningAJobIsKilledTheOtherFinishesIt) {
   EXPECT_EQ(pg_->query(database_, "SELECT count(*) FROM jobs"), "0");
 }
 
+TEST_F(PostgresReplicas, AJobWhoseReplicasAllDiedIsFinishedByTheNextOneToStart) {
+  ASSERT_EQ(b_->terminate(), 0) << b_->log();
+  b_.reset();
+  auto a = client(a_);
+  auto job = a.Post("/v1/grammars/induce", long_induction(), "application/json");
+  ASSERT_TRUE(job);
+  ASSERT_EQ(job->status, 202) << job->body;
+  const auto url = job->get_header_value("Location");
+  ASSERT_EQ(wait_running(a, url)["status"], "running");
+  ASSERT_EQ(kill(a_->pid(), SIGKILL), 0);
+  a_->terminate();
+  a_.reset();
+  // No replica is left; the job waits in the database for the next one.
+  EXPECT_EQ(pg_->query(database_, "SELECT count(*) FROM jobs"), "1");
+  start(b_);
+  auto b = client(b_);
+  const auto end = poll_to_end(b, url);
+  EXPECT_EQ(end["status"], "finished") << end.dump();
+  EXPECT_EQ(pg_->query(database_, "SELECT count(*) FROM jobs"), "0");
+}
+
 TEST_F(PostgresReplicas, AThousandConcurrentIdenticalUploadsOverBothReplicasMakeOneRow) {
   const auto grammar = R"({"name": "crowd", "rules": [{"lhs": "S", "rhs": ["c"], "p": 1}]})";
   constexpr int kThreads = 20;
