@@ -31,10 +31,6 @@ using Vars = std::map<std::string, std::string>;
 
 const std::string kEllipsis = "\xE2\x80\xA6";  // "…": any value, or any text inside a string
 
-// Documented answers whose status /openapi.json does not list for the route (schemas/openapi.json
-// is corrected elsewhere; an entry here is a known gap, not a licence).
-const std::set<std::pair<std::string, int>> kStatusesMissingFromOpenapi = {{"POST /v1/tictactoe/move", 409}};
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return "";
@@ -574,8 +570,7 @@ TEST_F(ApiDocsTest, EveryExampleGetsItsDocumentedAnswerFromALiveServer) {
     if (route) {
       const json answer = openapi_->response(*route, live_status);
       if (answer.is_null()) {
-        EXPECT_TRUE(kStatusesMissingFromOpenapi.count({route->name(), live_status}))
-            << "/openapi.json lists no " << live_status << " answer for " << route->name();
+        ADD_FAILURE() << "/openapi.json lists no " << live_status << " answer for " << route->name();
       } else if (answer.contains("content") && answer["content"].contains(live_media)) {
         schema = Openapi::schema_file(answer["content"][live_media]);
       }
