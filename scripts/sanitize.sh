@@ -2,7 +2,9 @@
 # The sanitizer gates (issue 7): builds the `asan` preset of CMakePresets.json (AddressSanitizer +
 # UndefinedBehaviorSanitizer) and runs the whole ctest suite under it, then builds the `tsan` preset
 # (ThreadSanitizer) and runs the tests labelled `concurrency` (tests/CMakeLists.txt sets the label).
-# Any sanitizer report fails the test that triggered it (halt_on_error / abort_on_error).
+# Any sanitizer report fails the test that triggered it (halt_on_error / abort_on_error). Each run's
+# output is kept in build/test-logs/ (asan.ctest.log, each failed test's own output under asan/; the
+# same for tsan), and the closing lines name every failed test (scripts/lib/test_logs.sh).
 #
 # Usage: scripts/sanitize.sh [asan|tsan|all=all]
 # Environment: SANITIZE_ASAN_DIR (default build-asan), SANITIZE_TSAN_DIR (default build-tsan),
@@ -10,6 +12,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
+source scripts/lib/test_logs.sh
 which="${1:-all}"
 jobs="${SANITIZE_JOBS:-$(nproc)}"
 NICE="nice -n ${SANITIZE_NICE:-10}"
@@ -31,20 +34,21 @@ run_asan() {
   echo "sanitize: ASan+UBSan build in $dir"
   $NICE cmake --preset asan -B "$dir" >/dev/null
   $NICE cmake --build "$dir" -j"$jobs" >"$dir/sanitize_build.log" 2>&1 || {
-    tail -n 40 "$dir/sanitize_build.log"; echo "sanitize: asan build failed"; return 1; }
+    tail -n 40 "$dir/sanitize_build.log"; echo "FAIL the asan build ($dir/sanitize_build.log)"; return 1; }
   echo "sanitize: ASan+UBSan, the whole suite"
   # The asan preset's test environment is the same as the variables above; ctest --preset would
   # ignore -B, so run ctest on the directory.
-  $NICE ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 900 -LE browser
+  $NICE bash -c "source scripts/lib/test_logs.sh; ctest_stage asan '$dir' -j'$jobs' --timeout 900 -LE browser"
 }
 run_tsan() {
   local dir="${SANITIZE_TSAN_DIR:-$ROOT/build-tsan}"
   echo "sanitize: TSan build in $dir"
   $NICE cmake --preset tsan -B "$dir" >/dev/null
   $NICE cmake --build "$dir" -j"$jobs" >"$dir/sanitize_build.log" 2>&1 || {
-    tail -n 40 "$dir/sanitize_build.log"; echo "sanitize: tsan build failed"; return 1; }
+    tail -n 40 "$dir/sanitize_build.log"; echo "FAIL the tsan build ($dir/sanitize_build.log)"; return 1; }
   echo "sanitize: TSan, the tests labelled concurrency"
-  setarch "$(uname -m)" -R $NICE ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 900 -L concurrency
+  setarch "$(uname -m)" -R $NICE bash -c \
+    "source scripts/lib/test_logs.sh; ctest_stage tsan '$dir' -j'$jobs' --timeout 900 -L concurrency"
 }
 case "$which" in
   asan) run_asan || status=1 ;;

@@ -109,6 +109,10 @@ for name in "${targets[@]}"; do
   printf '%-26s %12s %10s %8s %8s %8s  %s\n' "$name" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$result"
   if [ "$status" -ne 0 ]; then
     grep -E 'ERROR|SUMMARY|property violated|runtime error|Test unit written' "$log" | head -n 8 | sed 's/^/    /'
+    # The scratch directory goes at exit: the campaign's log stays with the other test logs.
+    kept="${MPSEQ_TEST_LOGS:-$ROOT/build/test-logs}/fuzz/$name.log"
+    mkdir -p "$(dirname "$kept")" && cp "$log" "$kept"
+    echo "FAIL $name: $kept"
   fi
 done
 echo "fuzz: $passed passed, $failed failed"
