@@ -137,39 +137,42 @@ std::vector<std::string> effective_start(const GrammarSpec& spec) {
   return {spec.rules.front().lhs};
 }
 
-std::vector<Finding> find_problems(const GrammarSpec& spec) {
-  std::vector<Finding> out;
-  auto blocking = [&](const Location& where, std::string message) {
+namespace {
+
+// The findings of one validation, in the order they are found.
+struct Findings {
+  std::vector<Finding>& out;
+  void blocking(const Location& where, std::string message) {
     out.push_back(Finding{Problem{where, std::move(message)}, Severity::blocking});
-  };
-  auto advisory = [&](const Location& where, std::string message) {
-    out.push_back(Finding{Problem{where, std::move(message)}, Severity::advisory});
-  };
-
-  if (spec.rules.empty()) {
-    blocking("", "the grammar has no rules; it needs at least one, such as 'START -> a (1.0)'");
-    return out;
   }
-  const Index index(spec);
+  void advisory(const Location& where, std::string message) {
+    out.push_back(Finding{Problem{where, std::move(message)}, Severity::advisory});
+  }
+  bool any_blocking() const {
+    return std::any_of(out.begin(), out.end(),
+                       [](const Finding& f) { return f.severity == Severity::blocking; });
+  }
+};
 
-  // Each rule on its own.
+// Each rule on its own.
+void check_rules(const GrammarSpec& spec, Findings& found) {
   std::map<std::pair<std::string, std::vector<std::string>>, std::size_t> seen;
   for (std::size_t r = 0; r < spec.rules.size(); ++r) {
     const auto& rule = spec.rules[r];
     const Location& where_p = rule.where_p.empty() ? rule.where : rule.where_p;
-    if (rule.lhs.empty()) blocking(rule.where, "rule has an empty left-hand side");
+    if (rule.lhs.empty()) found.blocking(rule.where, "rule has an empty left-hand side");
     if (rule.rhs.empty())
-      blocking(rule.where, "rule of " + quoted(rule.lhs) +
-                               " has an empty right-hand side; every rule needs at least one symbol");
+      found.blocking(rule.where, "rule of " + quoted(rule.lhs) +
+                                     " has an empty right-hand side; every rule needs at least one symbol");
     for (const auto& s : rule.rhs)
-      if (s.empty()) blocking(rule.where, "rule of " + quoted(rule.lhs) + " has an empty symbol name");
+      if (s.empty()) found.blocking(rule.where, "rule of " + quoted(rule.lhs) + " has an empty symbol name");
     if (std::isnan(rule.p))
-      blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is not a number (NaN)");
+      found.blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is not a number (NaN)");
     else if (std::isinf(rule.p))
-      blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is infinite");
+      found.blocking(where_p, "probability of a rule of " + quoted(rule.lhs) + " is infinite");
     else if (rule.p < 0.0)
-      blocking(where_p, "probability " + number(rule.p) + " of a rule of " + quoted(rule.lhs) +
-                            " is negative; probabilities lie between 0 and 1");
+      found.blocking(where_p, "probability " + number(rule.p) + " of a rule of " + quoted(rule.lhs) +
+                                  " is negative; probabilities lie between 0 and 1");
     auto [it, fresh] = seen.try_emplace({rule.lhs, rule.rhs}, r);
     // Rules alike but for their attribute statements are meant (A -> a A with different conditions).
     if (!fresh && spec.rules[it->second].assignments == rule.assignments &&
@@ -177,12 +180,14 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
       std::string body;
       for (const auto& s : rule.rhs) body += " " + s;
       const auto& first = spec.rules[it->second].where;
-      advisory(rule.where, "rule " + rule.lhs + " ->" + body + " appears twice" +
-                               (first.empty() ? std::string() : " (first at " + first + ")"));
+      found.advisory(rule.where, "rule " + rule.lhs + " ->" + body + " appears twice" +
+                                     (first.empty() ? std::string() : " (first at " + first + ")"));
     }
   }
+}
 
-  // Each nonterminal's rules together.
+// Each nonterminal's rules together.
+void check_sums(const GrammarSpec& spec, const Index& index, Findings& found) {
   for (std::size_t id = 0; id < index.lhs_order.size(); ++id) {
     const std::string& a = index.lhs_order[id];
     const auto& rules = index.rules_of_id[id];
@@ -193,76 +198,79 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
       sum += spec.rules[r].p;
     }
     if (all_finite && std::abs(sum - 1.0) > kProbabilityTolerance)
-      blocking(spec.rules[rules.front()].where,
-               "the probabilities of the " + std::to_string(rules.size()) + " rule" +
-                   (rules.size() == 1 ? "" : "s") + " of " + quoted(a) + " sum to " + number(sum) +
-                   ", not 1; correct them or normalise explicitly (each divided by " + number(sum) + ")");
+      found.blocking(spec.rules[rules.front()].where,
+                     "the probabilities of the " + std::to_string(rules.size()) + " rule" +
+                         (rules.size() == 1 ? "" : "s") + " of " + quoted(a) + " sum to " + number(sum) +
+                         ", not 1; correct them or normalise explicitly (each divided by " + number(sum) +
+                         ")");
   }
+}
 
-  // User attributes (attribute_program.hpp): every problem is blocking.
-  for (auto& p : AttributeProgram::check(spec)) blocking(p.where, std::move(p.message));
-
-  // Start symbols.
-  const auto start = effective_start(spec);
-  {
-    std::set<std::string> listed;
-    for (const auto& s : start) {
-      if (!listed.insert(s).second)
-        advisory(spec.where_start, "start symbol " + quoted(s) + " is listed twice");
-      if (index.has_rules(s)) continue;
-      if (index.used_in_rhs.count(s))
-        blocking(spec.where_start,
-                 "start symbol " + quoted(s) + " is a terminal; a start symbol needs rules");
-      else
-        blocking(spec.where_start,
-                 "start symbol " + quoted(s) + " is not defined: no rule has it on the left");
-    }
+// Start symbols: defined, nonterminals, listed once.
+void check_start(const GrammarSpec& spec, const Index& index, const std::vector<std::string>& start,
+                 Findings& found) {
+  std::set<std::string> listed;
+  for (const auto& s : start) {
+    if (!listed.insert(s).second)
+      found.advisory(spec.where_start, "start symbol " + quoted(s) + " is listed twice");
+    if (index.has_rules(s)) continue;
+    if (index.used_in_rhs.count(s))
+      found.blocking(spec.where_start,
+                     "start symbol " + quoted(s) + " is a terminal; a start symbol needs rules");
+    else
+      found.blocking(spec.where_start,
+                     "start symbol " + quoted(s) + " is not defined: no rule has it on the left");
   }
+}
 
-  // Terminal attributes.
+// Terminal attributes.
+void check_terminals(const GrammarSpec& spec, const Index& index, Findings& found) {
   for (const auto& [name, attributes] : spec.terminals) {
     auto where_it = spec.terminal_where.find(name);
     const Location where = where_it == spec.terminal_where.end() ? Location() : where_it->second;
     if (index.has_rules(name))
-      advisory(where, quoted(name) + " has terminal attributes but is a nonterminal (it has rules)");
+      found.advisory(where, quoted(name) + " has terminal attributes but is a nonterminal (it has rules)");
     else if (!index.used_in_rhs.count(name))
-      advisory(where, "terminal " + quoted(name) + " has attributes but no rule uses it");
+      found.advisory(where, "terminal " + quoted(name) + " has attributes but no rule uses it");
     if (attributes.primitive.empty())
-      blocking(where, "terminal " + quoted(name) + " names an empty primitive");
+      found.blocking(where, "terminal " + quoted(name) + " names an empty primitive");
     for (const auto& k : attributes.keywords)
-      if (k.empty()) blocking(where, "terminal " + quoted(name) + " has an empty keyword");
+      if (k.empty()) found.blocking(where, "terminal " + quoted(name) + " has an empty keyword");
   }
+}
 
-  // Reachability from the start symbols, over every rule.
-  {
-    std::vector<char> reached(index.lhs_order.size(), 0);
-    std::vector<std::size_t> todo;
-    for (const auto& s : start)
-      if (auto id = index.id_of.find(s); id != index.id_of.end() && !reached[id->second]) {
-        reached[id->second] = 1;
-        todo.push_back(id->second);
-      }
-    while (!todo.empty()) {
-      const std::size_t a = todo.back();
-      todo.pop_back();
-      for (std::size_t r : index.rules_of_id[a])
-        for (std::size_t b : index.rhs_nonterminals[r])
-          if (!reached[b]) {
-            reached[b] = 1;
-            todo.push_back(b);
-          }
+// Reachability from the start symbols, over every rule.
+void check_reachability(const GrammarSpec& spec, const Index& index, const std::vector<std::string>& start,
+                        Findings& found) {
+  std::vector<char> reached(index.lhs_order.size(), 0);
+  std::vector<std::size_t> todo;
+  for (const auto& s : start)
+    if (auto id = index.id_of.find(s); id != index.id_of.end() && !reached[id->second]) {
+      reached[id->second] = 1;
+      todo.push_back(id->second);
     }
-    bool start_defined = std::any_of(start.begin(), start.end(), [&](auto& s) { return index.has_rules(s); });
-    if (start_defined)
-      for (std::size_t a = 0; a < index.lhs_order.size(); ++a)
-        if (!reached[a])
-          advisory(spec.rules[index.rules_of_id[a].front()].where,
-                   "nonterminal " + quoted(index.lhs_order[a]) + " is unreachable from the start symbol" +
-                       (start.size() == 1 ? " " : "s ") + join_quoted(start));
+  while (!todo.empty()) {
+    const std::size_t a = todo.back();
+    todo.pop_back();
+    for (std::size_t r : index.rules_of_id[a])
+      for (std::size_t b : index.rhs_nonterminals[r])
+        if (!reached[b]) {
+          reached[b] = 1;
+          todo.push_back(b);
+        }
   }
+  bool start_defined = std::any_of(start.begin(), start.end(), [&](auto& s) { return index.has_rules(s); });
+  if (start_defined)
+    for (std::size_t a = 0; a < index.lhs_order.size(); ++a)
+      if (!reached[a])
+        found.advisory(spec.rules[index.rules_of_id[a].front()].where,
+                       "nonterminal " + quoted(index.lhs_order[a]) + " is unreachable from the start symbol" +
+                           (start.size() == 1 ? " " : "s ") + join_quoted(start));
+}
 
-  // Productivity: a nonterminal is productive when one of its rules (with probability > 0) has only
-  // terminals and productive nonterminals on its right. The rest derive no finite sentence.
+// Productivity: a nonterminal is productive when one of its rules (with probability > 0) has only
+// terminals and productive nonterminals on its right. The rest derive no finite sentence.
+void check_productivity(const GrammarSpec& spec, const Index& index, Findings& found) {
   const std::vector<char> productive = productive_nonterminals(spec, index);
   for (std::size_t a = 0; a < index.lhs_order.size(); ++a) {
     if (productive[a]) continue;
@@ -271,29 +279,52 @@ std::vector<Finding> find_problems(const GrammarSpec& spec) {
     for (std::size_t r : index.rules_of_id[a])
       for (std::size_t b : index.rhs_nonterminals[r])
         if (!productive[b] && listed.insert(b).second) culprits.push_back(index.lhs_order[b]);
-    blocking(spec.rules[index.rules_of_id[a].front()].where,
-             "nonterminal " + quoted(index.lhs_order[a]) +
-                 " derives no finite sentence: every rule with probability above 0 uses " +
-                 (culprits.empty() ? std::string("no terminal-only path")
-                                   : "a nonterminal that never finishes (" + join_quoted(culprits) + ")"));
+    found.blocking(
+        spec.rules[index.rules_of_id[a].front()].where,
+        "nonterminal " + quoted(index.lhs_order[a]) +
+            " derives no finite sentence: every rule with probability above 0 uses " +
+            (culprits.empty() ? std::string("no terminal-only path")
+                              : "a nonterminal that never finishes (" + join_quoted(culprits) + ")"));
   }
+}
 
-  // Consistency: a productive grammar can still be improper (S -> S S (0.9) | a (0.1) ends with
-  // probability 1/9), and then sampling mostly runs into its depth bound.
-  const bool sound =
-      std::none_of(out.begin(), out.end(), [](const Finding& f) { return f.severity == Severity::blocking; });
-  if (sound) {
-    const auto q = termination_probabilities(spec, index);
-    for (const auto& s : q ? start : std::vector<std::string>{}) {
-      auto id = index.id_of.find(s);
-      if (id != index.id_of.end() && (*q)[id->second] < 0.99)
-        advisory(spec.where_start.empty() ? spec.rules[index.rules_of_id[id->second].front()].where
-                                          : spec.where_start,
-                 "a derivation from start symbol " + quoted(s) + " ends only with probability " +
-                     number((*q)[id->second]) +
-                     ": recursive rules are too likely, so most samples never finish");
-    }
+// Consistency: a productive grammar can still be improper (S -> S S (0.9) | a (0.1) ends with
+// probability 1/9), and then sampling mostly runs into its depth bound.
+void check_consistency(const GrammarSpec& spec, const Index& index, const std::vector<std::string>& start,
+                       Findings& found) {
+  if (found.any_blocking()) return;
+  const auto q = termination_probabilities(spec, index);
+  for (const auto& s : q ? start : std::vector<std::string>{}) {
+    auto id = index.id_of.find(s);
+    if (id != index.id_of.end() && (*q)[id->second] < 0.99)
+      found.advisory(spec.where_start.empty() ? spec.rules[index.rules_of_id[id->second].front()].where
+                                              : spec.where_start,
+                     "a derivation from start symbol " + quoted(s) + " ends only with probability " +
+                         number((*q)[id->second]) +
+                         ": recursive rules are too likely, so most samples never finish");
   }
+}
+
+}  // namespace
+
+std::vector<Finding> find_problems(const GrammarSpec& spec) {
+  std::vector<Finding> out;
+  Findings found{out};
+  if (spec.rules.empty()) {
+    found.blocking("", "the grammar has no rules; it needs at least one, such as 'START -> a (1.0)'");
+    return out;
+  }
+  const Index index(spec);
+  check_rules(spec, found);
+  check_sums(spec, index, found);
+  // User attributes (attribute_program.hpp): every problem is blocking.
+  for (auto& p : AttributeProgram::check(spec)) found.blocking(p.where, std::move(p.message));
+  const auto start = effective_start(spec);
+  check_start(spec, index, start, found);
+  check_terminals(spec, index, found);
+  check_reachability(spec, index, start, found);
+  check_productivity(spec, index, found);
+  check_consistency(spec, index, start, found);
   return out;
 }
 
