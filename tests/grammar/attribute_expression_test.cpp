@@ -224,7 +224,9 @@ TEST(AttributeExpression, ArbitraryInputNeverCrashes) {
     auto v = evaluate(e, [&](std::uint32_t i) {
       return env.values.at(e.references[i].occurrence + "." + e.references[i].attribute);
     });
-    if (v) EXPECT_EQ(v->type, e.nodes[e.root].type) << text;
+    if (v) {
+      EXPECT_EQ(v->type, e.nodes[e.root].type) << text;
+    }
   }
   EXPECT_GT(parsed, 100u);
   EXPECT_GT(evaluated, 50u);
