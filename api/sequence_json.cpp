@@ -1,5 +1,6 @@
 #include "api/sequence_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -163,11 +164,86 @@ bool read_target(const json& j, const primitives::Library& library, const std::s
   return ok;
 }
 
-void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, Reader& reader) {
+// options.trajectory: {"samples": n} | {"phases": [z, ...]} | {"duration": s, "rate": hz}, and "std".
+void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
+  const std::string base = "/options/trajectory";
+  if (!j.is_object()) {
+    reader.add(base,
+               "must be an object: {\"samples\": n}, {\"phases\": [..]} or {\"duration\": s, \"rate\": hz}");
+    return;
+  }
+  evaluation::Options& o = job.request.options;
+  const std::size_t problems_before = reader.problems.size();
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "samples" && it.key() != "phases" && it.key() != "duration" && it.key() != "rate" &&
+        it.key() != "std")
+      reader.add(pointer_append(base, it.key()),
+                 "unknown member (expected samples, phases, duration, rate, std)");
+  const int ways = static_cast<int>(j.contains("samples")) + static_cast<int>(j.contains("phases")) +
+                   static_cast<int>(j.contains("duration") || j.contains("rate"));
+  if (ways != 1) reader.add(base, "give exactly one of samples, phases, or duration and rate");
+  if (j.contains("std")) {
+    if (!j["std"].is_boolean())
+      reader.add(base + "/std", "must be true (mean and standard deviation) or false (mean only)");
+    else
+      job.trajectory_std = j["std"].get<bool>();
+  }
+  if (reader.problems.size() != problems_before) return;
+
+  std::uint64_t u = 0;
+  if (j.contains("samples")) {
+    if (reader.integer(j["samples"], base + "/samples", 0, kMaxTrajectoryPhases, u))
+      o.trajectory_samples = static_cast<int>(u);
+  } else if (j.contains("phases")) {
+    const json& list = j["phases"];
+    if (!list.is_array() || list.empty() || list.size() > kMaxTrajectoryPhases) {
+      reader.add(base + "/phases",
+                 "must be an array of 1 to " + std::to_string(kMaxTrajectoryPhases) + " phases in [0, 1]");
+      return;
+    }
+    std::vector<double> phases(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = pointer_append(base + "/phases", i);
+      if (!reader.number(list[i], where, phases[i])) return;  // the first bad phase is enough
+      if (phases[i] < 0.0 || phases[i] > 1.0) return reader.add(where, "must be a phase in [0, 1]");
+    }
+    o.trajectory_phases = std::move(phases);
+  } else {
+    double duration = 0, rate = 0;
+    if (!j.contains("duration") || !j.contains("rate"))
+      return reader.add(base,
+                        "duration and rate go together: the movement's seconds and the controller's Hz");
+    const bool read = reader.number(j["duration"], base + "/duration", duration) &&
+                      reader.number(j["rate"], base + "/rate", rate);
+    if (!read) return;
+    if (duration <= 0) return reader.add(base + "/duration", "must be a number of seconds > 0");
+    if (rate <= 0) return reader.add(base + "/rate", "must be a number of samples a second (Hz) > 0");
+    // Ticks k / rate up to the duration, and the duration itself when it falls between two ticks.
+    const double ticks = std::floor(duration * rate);
+    std::vector<double> time;
+    if (ticks < kMaxTrajectoryPhases) {
+      for (int k = 0; k <= static_cast<int>(ticks); ++k) time.push_back(std::min(k / rate, duration));
+      if (time.back() < duration) time.push_back(duration);
+    }
+    if (time.empty() || time.size() > kMaxTrajectoryPhases)
+      return reader.add(base, "duration × rate asks for more than " + std::to_string(kMaxTrajectoryPhases) +
+                                  " samples (limit)");
+    job.trajectory_time = std::move(time);
+    const auto& t = job.trajectory_time;
+    o.trajectory_phases.resize(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) o.trajectory_phases[k] = std::min(t[k] / duration, 1.0);
+  }
+}
+
+void read_options(const json& j, SequenceJob& job, Reader& reader) {
   if (!j.is_object()) {
     reader.add("/options", "must be an object");
     return;
   }
+  evaluation::Options& o = job.request.options;
+  bool& report_elapsed = job.report_elapsed;
+  if (j.contains("trajectory_samples") && j.contains("trajectory"))
+    reader.add("/options/trajectory_samples", "give trajectory_samples or trajectory, not both");
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const std::string where = "/options/" + key;
@@ -201,6 +277,8 @@ void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, R
       }
     } else if (key == "trajectory_samples") {
       if (reader.integer(v, where, 0, 10000, u)) o.trajectory_samples = static_cast<int>(u);
+    } else if (key == "trajectory") {
+      read_trajectory(v, job, reader);
     } else if (key == "condition_on_transition") {
       if (!v.is_boolean())
         reader.add(where, "must be true or false");
@@ -214,7 +292,7 @@ void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, R
     } else {
       reader.add(where,
                  "unknown option (known: k_sigma, metric, max_depth, max_evaluations, deadline_ms, "
-                 "trajectory_samples, condition_on_transition, report_elapsed)");
+                 "trajectory_samples, trajectory, condition_on_transition, report_elapsed)");
     }
   }
 }
@@ -224,9 +302,9 @@ void read_options(const json& j, evaluation::Options& o, bool& report_elapsed, R
 Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& context) {
   Reader reader;
   if (!body.is_object()) return Error::at("", "a sequence request is a JSON object");
-  static const std::set<std::string> known = {"grammar", "library", "transition", "viapoints",
-                                              "targets", "mode",    "n",          "k",
-                                              "seed",    "options", "start",      "wait"};
+  static const std::set<std::string> known = {"grammar", "library", "transition", "viapoints", "targets",
+                                              "mode",    "n",       "k",          "seed",      "options",
+                                              "start",   "wait",    "include"};
   for (auto it = body.begin(); it != body.end(); ++it)
     if (!known.count(it.key()))
       reader.add(pointer_append("", it.key()), "unknown member of a sequence request");
@@ -270,7 +348,14 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
       r.start = body["start"].get<std::string>();
   }
   if (body.contains("wait") && !body["wait"].is_boolean()) reader.add("/wait", "must be true or false");
-  if (body.contains("options")) read_options(body["options"], r.options, job.report_elapsed, reader);
+  if (body.contains("options")) read_options(body["options"], job, reader);
+  if (body.contains("include")) {
+    auto parts = answer_parts_from_json(body["include"], "/include");
+    if (parts)
+      job.parts = *parts;
+    else
+      reader.nest("", parts.error());
+  }
 
   // Points need the library's dimensions.
   if (job.library) {
@@ -315,13 +400,17 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
 
 Expected<void> read_job_options(const json& options, SequenceJob& job) {
   Reader reader;
-  read_options(options, job.request.options, job.report_elapsed, reader);
+  read_options(options, job, reader);
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
   return {};
 }
 
 Expected<SequenceJob> checked_job(SequenceJob job) {
+  if (!job.parts.has(AnswerPart::trajectory)) {  // nothing would write them
+    job.request.options.trajectory_samples = 0;
+    job.request.options.trajectory_phases.clear();
+  }
   const evaluation::Request& r = job.request;
   // Grammar and library against each other, and the request against both.
   std::vector<Problem> problems;

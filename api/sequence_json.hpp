@@ -4,9 +4,11 @@
 // The grammar and library are an id or name resolved through the catalog, or given inline (the
 // grammar as JSON or as a notation string, the library as JSON). Every bad field is a located problem.
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "api/answer_parts.hpp"
 #include "api/handler.hpp"
 #include "engine/core/expected.hpp"
 #include "engine/evaluation/request.hpp"
@@ -17,6 +19,9 @@ namespace mpseq::api {
 
 inline constexpr std::uint32_t kMaxSequenceDraws = 1000;   // n and k, as schemas/sequence_request.json
 inline constexpr std::uint32_t kMaxSequenceDepth = 10000;  // the parse tree is nested JSON that deep
+// Phases of a step's trajectory (options.trajectory: samples, phases, or duration × rate + 1), as
+// schemas/sequence_request.json; the engine refuses more.
+inline constexpr std::uint32_t kMaxTrajectoryPhases = 10000;
 
 // A request ready to evaluate: its resources resolved and its fields read.
 struct SequenceJob {
@@ -24,6 +29,10 @@ struct SequenceJob {
   std::shared_ptr<const primitives::Library> library;
   evaluation::Request request;
   bool report_elapsed = true;  // options.report_elapsed: false leaves elapsed_ms out (byte-identical output)
+  AnswerParts parts = AnswerParts::defaults();  // "include"
+  bool trajectory_std = true;                   // options.trajectory.std: false leaves "std" out
+  // options.trajectory's duration and rate: the time of each phase, in seconds (written as "time").
+  std::vector<double> trajectory_time;
   // The library outlives the request (stored, or compiled in), so its adaptations can recur and are
   // worth keeping (Context::adaptations); an inline library's are not, and would only crowd the cache.
   bool library_recurs = false;
@@ -32,10 +41,10 @@ struct SequenceJob {
 // Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").
 Expected<SequenceJob> sequence_job_from_json(const nlohmann::json& body, const Context& context);
 
-// For a job built in code (the tic-tac-toe move), the two parts of sequence_job_from_json that are
+// For a job built in code (the tic-tac-toe move), the parts of sequence_job_from_json that are
 // not about its resources and points: a request's "options" object read into the job (problems at
 // /options/...), and the checks that end every job (the grammar and library against each other,
-// the request against both).
+// the request against both; trajectories the answer's parts leave out are not computed).
 Expected<void> read_job_options(const nlohmann::json& options, SequenceJob& job);
 Expected<SequenceJob> checked_job(SequenceJob job);
 

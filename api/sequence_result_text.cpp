@@ -9,6 +9,8 @@
 
 #include "api/array_text_cache.hpp"
 #include "engine/grammar/attribute_program.hpp"
+#include "engine/primitives/dmp.hpp"
+#include "engine/primitives/promp.hpp"
 
 namespace mpseq::api {
 
@@ -188,8 +190,70 @@ class ResultWriter {
     columns(t.mean);
     w_.key("phase");
     phases(t.phase);
-    w_.key("std");
-    columns(t.std);
+    if (job_.trajectory_std) {
+      w_.key("std");
+      columns(t.std);
+    }
+    if (!job_.trajectory_time.empty()) {
+      w_.key("time");
+      w_.numbers(job_.trajectory_time.data(), job_.trajectory_time.size());
+    }
+    w_.end_object();
+  }
+
+  // A vector of numbers; conditioned weights recur across answers as trajectories do.
+  void vector(const Eigen::VectorXd& v) {
+    if (cache_)
+      w_.numbers(v.data(), static_cast<std::size_t>(v.size()), *cache_);
+    else
+      doubles(v.data(), static_cast<std::size_t>(v.size()));
+  }
+
+  // A symmetric matrix as its rows (a column of a symmetric matrix is its row).
+  void symmetric(const Eigen::MatrixXd& m) {
+    w_.begin_array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) vector(m.col(c));
+    w_.end_array();
+  }
+
+  void region(const primitives::Gaussian& g, bool covariance) {
+    w_.begin_object();
+    if (covariance) {
+      w_.key("cov");
+      symmetric(g.cov);
+    }
+    w_.key("mean");
+    vector(g.mean);
+    w_.end_object();
+  }
+
+  // The primitive as the evaluation conditioned it, in the library's convention (dimension-major
+  // weights): the numbers POST …/condition answers for the same points.
+  void weights(const primitives::Primitive& p) {
+    const bool covariance = job_.parts.has(AnswerPart::covariance);
+    w_.begin_object();
+    if (const auto* promp = dynamic_cast<const primitives::ProMP*>(&p)) {
+      if (covariance) {
+        w_.key("cov");
+        symmetric(promp->cov());
+      }
+      w_.key("mean");
+      vector(promp->mean());
+      w_.key("type");
+      w_.value("promp");
+    } else if (const auto* dmp = dynamic_cast<const primitives::DMP*>(&p)) {
+      w_.key("goal");
+      region(dmp->goal(), covariance);
+      w_.key("start");
+      region(dmp->start(), covariance);
+      w_.key("type");
+      w_.value("dmp");
+      w_.key("weights");
+      vector(dmp->weights());
+    } else {
+      w_.key("type");
+      w_.value(p.type());
+    }
     w_.end_object();
   }
 
@@ -224,20 +288,29 @@ class ResultWriter {
   }
 
   void step(const evaluation::Step& s) {
+    const bool whole = job_.parts.has(AnswerPart::steps);
     w_.begin_object();
-    w_.key("consumed");
-    consumed_list(s);
-    w_.key("end");
-    full_point(s.end);
+    if (whole) {
+      w_.key("consumed");
+      consumed_list(s);
+      w_.key("end");
+      full_point(s.end);
+    }
     w_.key("primitive");
     w_.value(s.primitive);
-    w_.key("start");
-    full_point(s.start);
+    if (whole) {
+      w_.key("start");
+      full_point(s.start);
+    }
     w_.key("terminal");
     w_.value(g_.symbol_name(s.terminal));
-    if (!s.trajectory.phase.empty()) {
+    if (job_.parts.has(AnswerPart::trajectory) && !s.trajectory.phase.empty()) {
       w_.key("trajectory");
       trajectory(s.trajectory);
+    }
+    if ((job_.parts.has(AnswerPart::weights) || job_.parts.has(AnswerPart::covariance)) && s.conditioned) {
+      w_.key("weights");
+      weights(*s.conditioned);
     }
     w_.end_object();
   }
@@ -384,16 +457,22 @@ class ResultWriter {
     w_.begin_object();
     w_.key("probability");
     w_.value(seq.probability);
-    w_.key("steps");
-    w_.begin_array();
-    for (const auto& s : seq.steps) step(s);
-    w_.end_array();
-    w_.key("terminals");
-    w_.begin_array();
-    for (const auto t : seq.terminals) w_.value(g_.symbol_name(t));
-    w_.end_array();
-    w_.key("tree");
-    tree(seq);
+    if (job_.parts.any_step_part()) {
+      w_.key("steps");
+      w_.begin_array();
+      for (const auto& s : seq.steps) step(s);
+      w_.end_array();
+    }
+    if (job_.parts.has(AnswerPart::terminals)) {
+      w_.key("terminals");
+      w_.begin_array();
+      for (const auto t : seq.terminals) w_.value(g_.symbol_name(t));
+      w_.end_array();
+    }
+    if (job_.parts.has(AnswerPart::tree)) {
+      w_.key("tree");
+      tree(seq);
+    }
     w_.end_object();
   }
 
@@ -491,10 +570,20 @@ class ResultWriter {
 // The text's size, roughly, so the string grows once: trajectories are the bulk (~20 bytes a double).
 std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) {
   const std::size_t dims = job.library->dims.size();
+  const AnswerParts& parts = job.parts;
   std::size_t bytes = 1024 + 512 * r.failures.size();
   for (const auto& seq : r.sequences) {
-    bytes += (256 + 64 * job.request.targets.size() + 32 * dims) * seq.tree.size();
-    for (const auto& s : seq.steps) bytes += 512 + 40 * dims + s.trajectory.phase.size() * (12 + 2 * dims * 22);
+    if (parts.has(AnswerPart::tree))
+      bytes += (256 + 64 * job.request.targets.size() + 32 * dims) * seq.tree.size();
+    if (!parts.any_step_part()) continue;
+    for (const auto& s : seq.steps) {
+      bytes += 512 + 40 * dims + s.trajectory.phase.size() * (12 + 2 * dims * 22);
+      if ((parts.has(AnswerPart::weights) || parts.has(AnswerPart::covariance)) && s.conditioned) {
+        const auto* promp = dynamic_cast<const primitives::ProMP*>(s.conditioned.get());
+        const std::size_t weights = promp ? static_cast<std::size_t>(promp->mean().size()) : 0;
+        bytes += 22 * weights * (parts.has(AnswerPart::covariance) ? weights + 1 : 1);
+      }
+    }
   }
   return bytes;
 }

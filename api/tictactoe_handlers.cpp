@@ -72,19 +72,22 @@ Response invalid(const std::string& detail, const std::string& pointer, const st
 }
 
 // The move body: board (required), seed (default 0), stones (default: the labels not yet used,
-// assuming the robot took its stones in label order), options (passed on to the evaluation).
+// assuming the robot took its stones in label order), options (passed on to the evaluation),
+// include (what the sequence's answer holds, as in a sequence request).
 struct MoveRequest {
   ttt::Board board;
   std::uint64_t seed = 0;
   std::vector<std::string> stones;
   json options;
+  AnswerParts parts = AnswerParts::defaults();
 };
 
 Expected<MoveRequest> read_move(const json& body, const ttt::Layout& layout) {
   if (!body.is_object()) return Error::at("", "the body must be a JSON object {\"board\": \"X.O......\"}");
   for (const auto& [key, value] : body.items())
-    if (key != "board" && key != "seed" && key != "stones" && key != "options")
-      return Error::at(pointer_append("", key), "unknown member; expected board, seed, stones or options");
+    if (key != "board" && key != "seed" && key != "stones" && key != "options" && key != "include")
+      return Error::at(pointer_append("", key),
+                       "unknown member; expected board, seed, stones, options or include");
   if (!body.contains("board") || !body["board"].is_string())
     return Error::at("/board", "required: the board as 9 characters 'X', 'O' or '.', row-major");
   auto board = ttt::Board::parse(body["board"].get<std::string>());
@@ -122,6 +125,11 @@ Expected<MoveRequest> read_move(const json& body, const ttt::Layout& layout) {
       return Error::at("/options", "must be an object (sequence request options)");
     move.options = body["options"];
   }
+  if (body.contains("include")) {
+    auto parts = answer_parts_from_json(body["include"], "/include");
+    if (!parts) return parts.error();
+    move.parts = *parts;
+  }
   return move;
 }
 
@@ -151,8 +159,8 @@ Expected<Resources> resources(const Context& ctx) {
 
 // The sequence request of a move, as POST /v1/sequences would read it from {"grammar": "tictactoe",
 // "library": "tictactoe", "transition": home, "targets": {"field": [field], "stone": [stone]},
-// "mode": "sample", "n": 1, "seed": seed, "options": options} (targets in that order, a JSON
-// object's), built without that JSON. tests/tasks/tictactoe_handlers_test.cpp holds the two equal.
+// "mode": "sample", "n": 1, "seed": seed, "options": options, "include": include} (targets in that order, a
+// JSON object's), built without that JSON. tests/tasks/tictactoe_handlers_test.cpp holds the two equal.
 Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, const ttt::Stone& stone,
                                const ttt::LabelledLocation& field, const MoveRequest& m) {
   SequenceJob job;
@@ -185,6 +193,7 @@ Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, c
   if (!problems.empty()) return Error::invalid("the sequence request is invalid", std::move(problems));
   if (!m.options.empty())
     if (auto read = read_job_options(m.options, job); !read) return read.error();
+  job.parts = m.parts;
   return checked_job(std::move(job));
 }
 

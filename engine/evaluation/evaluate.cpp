@@ -154,6 +154,14 @@ std::vector<Problem> check_request(const grammar::Grammar& grammar, const primit
   if (o.trajectory_samples < 0 || o.trajectory_samples > kMaxTrajectorySamples)
     problems.push_back(
         {"/options/trajectory_samples", "must be between 0 and " + std::to_string(kMaxTrajectorySamples)});
+  if (o.trajectory_phases.size() > static_cast<std::size_t>(kMaxTrajectorySamples))
+    problems.push_back({"/options/trajectory/phases",
+                        "more than " + std::to_string(kMaxTrajectorySamples) + " phases (limit)"});
+  for (std::size_t i = 0; i < o.trajectory_phases.size(); ++i)
+    if (!(o.trajectory_phases[i] >= 0.0 && o.trajectory_phases[i] <= 1.0)) {
+      problems.push_back({"/options/trajectory/phases/" + std::to_string(i), "must be a phase in [0, 1]"});
+      break;
+    }
   if (request.mode == Mode::sample && (request.n < 1 || request.n > kMaxDraws))
     problems.push_back({"/n", "must be between 1 and " + std::to_string(kMaxDraws)});
   if (request.mode == Mode::top_k && (request.k < 1 || request.k > kMaxK))

@@ -41,7 +41,8 @@ struct Step {
   Eigen::VectorXd start;                 // its mean at phase 0
   Eigen::VectorXd end;                   // its endpoint, the next transition
   std::vector<Consumed> consumed;
-  primitives::Trajectory trajectory;  // at Options::trajectory_samples phases (empty for 0)
+  // At Options::trajectory_phases, else at trajectory_samples evenly spaced phases (empty for 0).
+  primitives::Trajectory trajectory;
 };
 
 // The attribute values at a parse-tree node, as counts of what is left.

@@ -63,9 +63,11 @@ Sequence extract(const SequenceSearch& search, const SequenceSearch::Partial& fo
         auto rebuilt = replay(model.terminals[ev.symbol].primitive, record.step.recipe, model.adaptations);
         if (rebuilt) step.conditioned = std::move(rebuilt).value();
       }
-      if (step.conditioned && request.options.trajectory_samples > 0)
-        step.trajectory =
-            primitives::trajectory(model.adaptations, step.conditioned, request.options.trajectory_samples);
+      const Options& o = request.options;
+      if (step.conditioned && !o.trajectory_phases.empty())
+        step.trajectory = step.conditioned->trajectory_at(o.trajectory_phases);
+      else if (step.conditioned && o.trajectory_samples > 0)
+        step.trajectory = primitives::trajectory(model.adaptations, step.conditioned, o.trajectory_samples);
       seq.steps.push_back(std::move(step));
     }
     seq.tree.push_back(std::move(node));

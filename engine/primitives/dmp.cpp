@@ -189,14 +189,17 @@ Eigen::VectorXd DMP::endpoint() const {
 }
 
 Trajectory DMP::trajectory(int samples) const {
-  samples = std::max(samples, 1);
+  return trajectory_at(evenly_spaced_phases(samples));
+}
+
+Trajectory DMP::trajectory_at(const std::vector<double>& phases) const {
+  const auto rows = static_cast<Eigen::Index>(phases.size());
   Trajectory t;
-  t.mean.resize(samples, dims());
-  t.std.resize(samples, dims());
-  for (int s = 0; s < samples; ++s) {
-    const double z = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
-    t.phase.push_back(z);
-    const Gaussian g = state(z);
+  t.phase = phases;
+  t.mean.resize(rows, dims());
+  t.std.resize(rows, dims());
+  for (Eigen::Index s = 0; s < rows; ++s) {
+    const Gaussian g = state(phases[static_cast<std::size_t>(s)]);
     t.mean.row(s) = g.mean.transpose();
     t.std.row(s) = g.cov.diagonal().cwiseMax(0.0).cwiseSqrt().transpose();
   }

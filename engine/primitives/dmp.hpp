@@ -53,6 +53,7 @@ class DMP final : public Primitive {
   Expected<std::shared_ptr<const Primitive>> condition(const Point& p, double phase) const override;
   Eigen::VectorXd endpoint() const override;
   Trajectory trajectory(int samples) const override;
+  Trajectory trajectory_at(const std::vector<double>& phases) const override;
   // Start and goal drawn from their regions, then the DMP run between them.
   Eigen::MatrixXd sample(std::uint64_t seed, int samples) const override;
 

@@ -1,6 +1,7 @@
 #pragma once
 // One interface over every movement-primitive representation (ProMP, DMP). The evaluation talks
 // only to this. Primitives are immutable: conditioning returns a new one.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -52,7 +53,11 @@ class Primitive {
   virtual Eigen::VectorXd endpoint() const = 0;
   // The mean at phase 0, where the primitive starts (state(0).mean, without its covariance).
   virtual Eigen::VectorXd startpoint() const { return state(0.0).mean; }
+  // At `samples` phases evenly spaced on [0, 1] (evenly_spaced_phases).
   virtual Trajectory trajectory(int samples) const = 0;
+  // At the given phases in [0, 1], in their order: a controller's own time steps. At evenly spaced
+  // phases the same bits as trajectory(samples).
+  virtual Trajectory trajectory_at(const std::vector<double>& phases) const = 0;
   // One movement drawn from the primitive at `samples` phases evenly spaced on [0, 1]
   // (samples x dims), reproducible from `seed` on any machine. Without observation noise: a
   // smooth movement. The default, for a representation without a distribution, is its mean.
@@ -63,5 +68,14 @@ class Primitive {
 };
 
 using PrimitivePtr = std::shared_ptr<const Primitive>;
+
+// s / (samples - 1) for s = 0 .. samples - 1 (one phase, 0, when samples == 1): the phases of
+// trajectory(samples) and sample(seed, samples).
+inline std::vector<double> evenly_spaced_phases(int samples) {
+  std::vector<double> phases(static_cast<std::size_t>(std::max(samples, 1)));
+  for (int s = 0; s < samples; ++s)
+    phases[static_cast<std::size_t>(s)] = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
+  return phases;
+}
 
 }  // namespace mpseq::primitives

@@ -330,15 +330,33 @@ Trajectory ProMP::trajectory(int samples) const {
   const int n = basis_.n;
   const auto table = tables_->evenly_spaced(samples);
   const Eigen::MatrixXd& phi = *table;
-  t.phase.resize(static_cast<std::size_t>(samples));
-  for (int s = 0; s < samples; ++s)
-    t.phase[static_cast<std::size_t>(s)] = samples == 1 ? 0.0 : static_cast<double>(s) / (samples - 1);
+  t.phase = evenly_spaced_phases(samples);
   // Per dimension: the means Phi mu_i and the variances diag(Phi Sigma_ii Phi^T), as products.
   const auto var = cov_->variances(*tables_, samples, dims_);
   for (int i = 0; i < dims_; ++i) {
     const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
     combine_columns(phi, 0, mean_.segment(offset, n), t.mean.col(i));
     t.std.col(i) = ((var->col(i).array() + noise_[i]).max(0.0)).sqrt();
+  }
+  return t;
+}
+
+// The same products as trajectory(samples) on activations computed for these phases alone (they
+// recur less than a sample count does, so nothing is tabulated).
+Trajectory ProMP::trajectory_at(const std::vector<double>& phases) const {
+  const auto rows = static_cast<Eigen::Index>(phases.size());
+  const int n = basis_.n;
+  const Eigen::MatrixXd phi = basis_.matrix(Eigen::Map<const Eigen::VectorXd>(phases.data(), rows));
+  Trajectory t;
+  t.phase = phases;
+  t.mean.resize(rows, dims_);
+  t.std.resize(rows, dims_);
+  Eigen::VectorXd var(rows);
+  for (int i = 0; i < dims_; ++i) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
+    combine_columns(phi, 0, mean_.segment(offset, n), t.mean.col(i));
+    quadratic_forms(phi, cov().block(offset, offset, n, n), var);
+    t.std.col(i) = ((var.array() + noise_[i]).max(0.0)).sqrt();
   }
   return t;
 }

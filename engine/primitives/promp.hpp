@@ -31,6 +31,7 @@ class ProMP final : public Primitive {
   Eigen::VectorXd endpoint() const override;
   Eigen::VectorXd startpoint() const override;
   Trajectory trajectory(int samples) const override;
+  Trajectory trajectory_at(const std::vector<double>& phases) const override;
   // Weights drawn from N(mean, cov) through a Cholesky factor, then Phi w at each phase.
   Eigen::MatrixXd sample(std::uint64_t seed, int samples) const override;
 

@@ -151,6 +151,7 @@ class FixedReach final : public Primitive {
   }
   Eigen::VectorXd endpoint() const override { return Eigen::VectorXd::Zero(1); }
   Trajectory trajectory(int) const override { return {}; }
+  Trajectory trajectory_at(const std::vector<double>&) const override { return {}; }
 
  private:
   double distance_;

@@ -55,6 +55,24 @@ TEST(DMP, ReproducesTheDemonstrationShape) {
   EXPECT_LT(dmp->noise().maxCoeff(), 0.1 * dmp->start().cov.diagonal().minCoeff());
 }
 
+TEST(DMP, TrajectoryAtPhasesIsTheStateAtEachPhase) {
+  const auto dmp = learned_dmp();
+  const Trajectory even = dmp->trajectory(11);
+  const Trajectory at = dmp->trajectory_at(evenly_spaced_phases(11));
+  EXPECT_EQ(at.phase, even.phase);
+  EXPECT_EQ(at.mean, even.mean);
+  EXPECT_EQ(at.std, even.std);
+  const std::vector<double> phases = {1.0, 0.37, 0.0};
+  const Trajectory t = dmp->trajectory_at(phases);
+  for (std::size_t s = 0; s < phases.size(); ++s) {
+    const Gaussian g = dmp->state(phases[s]);
+    for (int d = 0; d < dmp->dims(); ++d) {
+      EXPECT_EQ(t.mean(static_cast<Eigen::Index>(s), d), g.mean[d]);
+      EXPECT_EQ(t.std(static_cast<Eigen::Index>(s), d), std::sqrt(g.cov(d, d)));
+    }
+  }
+}
+
 TEST(DMP, ReproducesASingleDemonstrationClosely) {
   Random rng(52);
   LearnOptions options;

@@ -22,6 +22,37 @@ namespace {
 using testing::make_point;
 using testing::random_promp;
 
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+// A controller's phases go through activations computed for them alone, the sample counts through
+// the tables: at the same phases both give the same bits, and at any phase the marginal's numbers.
+TEST(ProMPTables, TrajectoryAtPhasesIsTheTabulatedTrajectoryAtTheSamePhases) {
+  Random rng(43);
+  for (int n : {1, 3, 10, 15}) {
+    const auto promp = random_promp(rng, 4, n, 1e-3);
+    for (int samples : {1, 2, 7, 50, 101}) {
+      const Trajectory tabulated = promp->trajectory(samples);
+      const Trajectory at = promp->trajectory_at(evenly_spaced_phases(samples));
+      EXPECT_EQ(at.phase, tabulated.phase);
+      EXPECT_TRUE(same_bits(at.mean, tabulated.mean)) << n << " " << samples;
+      EXPECT_TRUE(same_bits(at.std, tabulated.std)) << n << " " << samples;
+    }
+    const std::vector<double> phases = {0.9, 0.0, 0.123, 1.0, 0.5};
+    const Trajectory at = promp->trajectory_at(phases);
+    ASSERT_EQ(at.phase, phases);
+    for (std::size_t s = 0; s < phases.size(); ++s) {
+      const Gaussian g = promp->marginal({0, 1, 2, 3}, phases[s]);
+      for (int d = 0; d < 4; ++d) {
+        EXPECT_NEAR(at.mean(static_cast<Eigen::Index>(s), d), g.mean[d], 1e-12);
+        EXPECT_NEAR(at.std(static_cast<Eigen::Index>(s), d), std::sqrt(g.cov(d, d)), 1e-12);
+      }
+    }
+  }
+}
+
 // Sizes that exercise the 8-row, 2-row and scalar paths of the quadratic forms.
 TEST(ProMPTables, TrajectoryMatchesTheMarginalAtEachPhase) {
   Random rng(41);

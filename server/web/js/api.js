@@ -22,6 +22,10 @@ async function call(method, url, body) {
   return {status: response.status, body: parsed, headers: response.headers};
 }
 
+// The parts of a sequence answer the result view draws ("include", docs/api.md § What an answer
+// holds): the terminals, each step's consumed points and trajectory (mean and σ), the parse tree.
+export const DRAWN_PARTS = ['terminals', 'steps', 'trajectory', 'tree'];
+
 export const getJSON = (url) => call('GET', url);
 export const postJSON = (url, body) => call('POST', url, body);
 export const deleteJSON = (url) => call('DELETE', url);

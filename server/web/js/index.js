@@ -1,6 +1,6 @@
 // The sequencer page: the store's grammars and libraries, a grammar as the paper writes it, a
 // request form and its result.
-import {getJSON, listAll, postJSON, problemText} from './api.js';
+import {DRAWN_PARTS, getJSON, listAll, postJSON, problemText} from './api.js';
 import {clear, h} from './dom.js';
 import {renderGrammar} from './grammar_view.js';
 import {renderResult} from './result_view.js';
@@ -81,7 +81,8 @@ async function run(event) {
     return;
   }
   const body = {grammar: $('f-grammar').value, library: $('f-library').value, mode: $('f-mode').value,
-    seed: Number($('f-seed').value || 0), n: Number($('f-n').value || 1), k: Number($('f-k').value || 1)};
+    seed: Number($('f-seed').value || 0), n: Number($('f-n').value || 1), k: Number($('f-k').value || 1),
+    include: DRAWN_PARTS};
   if (fields[0].value) body.transition = fields[0].value;
   if (fields[1].value) body.targets = fields[1].value;
   if (fields[2].value) body.viapoints = fields[2].value;

@@ -1,7 +1,7 @@
 // Play tic-tac-toe against mpseq (the paper's experiment): the person clicks a field; mpseq picks
 // a remaining stone at random, the field by stochastic backward induction, and answers with the
 // parse tree and the motion of its primitive sequence.
-import {getJSON, listAll, postJSON, problemText} from './api.js';
+import {DRAWN_PARTS, getJSON, listAll, postJSON, problemText} from './api.js';
 import {clear, h} from './dom.js';
 import {renderGrammar} from './grammar_view.js';
 import {renderResult} from './result_view.js';
@@ -56,7 +56,8 @@ async function play(field) {
   drawBoard();
   setStatus('mpseq is thinking…');
   const seed = Number($('game-seed').value || 0) * 100 + game.moves;
-  const r = await postJSON('/v1/tictactoe/move', {board: game.board, seed, stones: game.stones});
+  const r = await postJSON('/v1/tictactoe/move', {board: game.board, seed, stones: game.stones,
+    include: DRAWN_PARTS});
   game.busy = false;
   if (r.status !== 200 || !r.body) {
     setStatus(`mpseq could not move: ${problemText(r.body)}`);
