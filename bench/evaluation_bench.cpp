@@ -163,7 +163,8 @@ BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitio
 // Boards and seeds rotate as in bench/wrk/tictactoe_move.lua (the boards of bench/load.sh's move
 // runs): 192 different requests. Argument 1: with the server's shared text cache, warmed by one
 // round of them first, as a server's is after its first seconds; 0: without.
-void BM_TicTacToeMoveHandler(benchmark::State& state) {
+// `include`: the requests' "include" member (JSON text), or empty for none.
+void run_move_handler(benchmark::State& state, const std::string& include) {
   static constexpr const char* kBoards[] = {"X........", "....X....", "X...O...X", "X.O.X....", "..X.O.X..", "XO..X...."};
   const testing::ExampleCatalog catalog;
   // 0: no cache; 1: the text cache; 2: the text and adaptation caches, as `serve` runs by default.
@@ -173,9 +174,11 @@ void BM_TicTacToeMoveHandler(benchmark::State& state) {
                        state.range(0) >= 2 ? &adaptations : nullptr};
   api::Request request;
   std::uint64_t seed = 0;
+  const std::string extra = include.empty() ? "" : R"(, "include": )" + include;
   const auto next = [&] {
     ++seed;
-    request.body = std::string(R"({"board": ")") + kBoards[seed % 6] + R"(", "seed": )" + std::to_string(seed % 64) + "}";
+    request.body = std::string(R"({"board": ")") + kBoards[seed % 6] + R"(", "seed": )" +
+                   std::to_string(seed % 64) + extra + "}";
     return api::handle_tictactoe_move(request, context);
   };
   if (context.text_cache)
@@ -189,8 +192,23 @@ void BM_TicTacToeMoveHandler(benchmark::State& state) {
   }
   state.counters["response_bytes"] = static_cast<double>(bytes);
 }
+
+void BM_TicTacToeMoveHandler(benchmark::State& state) {
+  run_move_handler(state, "");
+}
 BENCHMARK(BM_TicTacToeMoveHandler)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TicTacToeMoveHandler)->Arg(2)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// The move a controller asks for (issue 18): the terminals and each step's conditioned weights.
+void BM_TicTacToeMoveHandlerLean(benchmark::State& state) {
+  run_move_handler(state, R"(["terminals", "weights"])");
+}
+BENCHMARK(BM_TicTacToeMoveHandlerLean)
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // A line world: `step` moves +1 from wherever it starts (2 dimensions, 10 basis functions), `last`
 // likewise. S -> step S | last, step consumes the waypoint target at its end and passes the

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # HTTP load on the real server (issue 7): starts `mpseq serve --preload examples/tictactoe` on a free
 # loopback port, drives it with wrk at 1, 8, 32 and 64 connections on GET /healthz,
-# POST /v1/tictactoe/move and POST /v1/sequences (grammar and library inline), and on a move's answer
+# POST /v1/tictactoe/move (the default answer, and the lean one a controller asks for with "include":
+# ["terminals", "weights"]) and POST /v1/sequences (grammar and library inline), and on a move's answer
 # served as a static file (GET /move_answer.json: the move's ceiling, its bytes without any work), then holds 32
 # connections on the move endpoint for a soak while sampling the server's memory. Prints requests/s,
 # p50/p99 latency, errors and peak RSS per run, checks the issue's targets, and stops by itself.
@@ -72,13 +73,22 @@ fi
 echo "load: boards ${WRK_BOARDS}; inline sequence body $(wc -c <"$WORK/sequence.json") bytes," \
      "status $(jq -r .status "$WORK/sequence_answer.json")"
 
+# The lean move (issue 18): what a controller asks for, the terminals and each step's conditioned weights.
+LEAN_INCLUDE='["terminals", "weights"]'
+lean_bytes=$(curl -s -H 'Content-Type: application/json' \
+                  -d "{\"board\": \"${boards[0]}\", \"seed\": 1, \"include\": $LEAN_INCLUDE}" \
+                  "$BASE/v1/tictactoe/move" | wc -c)
+echo "load: a move's answer $(wc -c <"$WORK/web/move_answer.json") bytes; with \"include\": $LEAN_INCLUDE $lean_bytes bytes"
+
 # --- Runs ----------------------------------------------------------------------------------------
-# run NAME SCRIPT CONNECTIONS SECONDS -> appends "name conns rps p50 p99 errors peak_rss_mib" to $WORK/results
+# run NAME SCRIPT CONNECTIONS SECONDS [INCLUDE] -> appends "name conns rps p50 p99 errors peak_rss_mib" to
+# $WORK/results; INCLUDE is the moves' "include" (WRK_MOVE_INCLUDE).
 run() {
-  local name="$1" script="$2" conns="$3" seconds="$4"
+  local name="$1" script="$2" conns="$3" seconds="$4" include="${5:-}"
   local threads=$(( conns < 2 ? 1 : 2 ))
   local output
-  output=$(wrk -t"$threads" -c"$conns" -d"${seconds}s" --timeout 2s -s "$ROOT/bench/wrk/$script" "$BASE" 2>&1)
+  output=$(WRK_MOVE_INCLUDE="$include" wrk -t"$threads" -c"$conns" -d"${seconds}s" --timeout 2s \
+             -s "$ROOT/bench/wrk/$script" "$BASE" 2>&1)
   local line
   line=$(grep '^RESULT' <<<"$output" || true)
   if [ -z "$line" ]; then
@@ -102,6 +112,7 @@ run() {
 for conns in $connections; do
   run "GET /healthz" healthz.lua "$conns" "$duration"
   run "POST /v1/tictactoe/move" tictactoe_move.lua "$conns" "$duration"
+  run "POST /v1/tictactoe/move[terminals,weights]" tictactoe_move.lua "$conns" "$duration" "$LEAN_INCLUDE"
   run "GET /move_answer.json" static_answer.lua "$conns" "$duration"
   run "POST /v1/sequences" sequence_inline.lua "$conns" "$duration"
 done
@@ -142,6 +153,7 @@ fi
 verdict=0
 health32=$(awk '$2 == "/healthz" && $3 == 32 {print $4}' "$WORK/results")
 read -r move32 move_p99 move_err < <(awk '$2 == "/v1/tictactoe/move" && $3 == 32 {print $4, $6, $7}' "$WORK/results") || true
+read -r lean32 lean_p99 lean_err < <(awk '$2 == "/v1/tictactoe/move[terminals,weights]" && $3 == 32 {print $4, $6, $7}' "$WORK/results") || true
 static32=$(awk '$2 == "/move_answer.json" && $3 == 32 {print $4}' "$WORK/results")
 if [ -n "${health32:-}" ] && [ -n "${move32:-}" ]; then
   echo "load: targets at 32 connections"
@@ -149,6 +161,11 @@ if [ -n "${health32:-}" ] && [ -n "${move32:-}" ]; then
   check "move throughput $move32 req/s >= half of /healthz $health32 req/s" "$move32 >= 0.5 * $health32"
   check "move p99 $move_p99 ms <= 10 ms" "$move_p99 <= 10"
   check "move errors $move_err == 0" "$move_err == 0"
+  if [ -n "${lean32:-}" ]; then  # issue 18: the lean move
+    check "lean move throughput $lean32 req/s >= half of /healthz $health32 req/s" "$lean32 >= 0.5 * $health32"
+    check "lean move p99 $lean_p99 ms <= 10 ms" "$lean_p99 <= 10"
+    check "lean move errors $lean_err == 0" "$lean_err == 0"
+  fi
   # Not a target: what no implementation of the move can exceed here, since it must send these bytes.
   [ -n "${static32:-}" ] && awk -v s="$static32" -v h="$health32" -v m="$move32" 'BEGIN {
       printf "  ceiling: a move'"'"'s answer as a static file %.1f req/s = %.0f %% of /healthz; the move reaches %.0f %% of it\n",

@@ -8,17 +8,17 @@ for board in string.gmatch(os.getenv("WRK_BOARDS") or "X........", "[^,]+") do
   boards[#boards + 1] = board
 end
 -- WRK_MOVE_OPTIONS: the request's "options" (a JSON object, e.g. {"trajectory_samples": 10}); none by default.
+-- WRK_MOVE_INCLUDE: the request's "include" (a JSON array, e.g. ["terminals", "weights"]); none by default.
 local options = os.getenv("WRK_MOVE_OPTIONS") or ""
+local include = os.getenv("WRK_MOVE_INCLUDE") or ""
+local extra = ""
+if options ~= "" then extra = extra .. ', "options": ' .. options end
+if include ~= "" then extra = extra .. ', "include": ' .. include end
 local counter = 0
 
 request = function()
   counter = counter + 1
-  local body
-  if options ~= "" then
-    body = string.format('{"board": "%s", "seed": %d, "options": %s}', boards[(counter % #boards) + 1], counter, options)
-  else
-    body = string.format('{"board": "%s", "seed": %d}', boards[(counter % #boards) + 1], counter)
-  end
+  local body = string.format('{"board": "%s", "seed": %d%s}', boards[(counter % #boards) + 1], counter, extra)
   return wrk.format("POST", "/v1/tictactoe/move", {["Content-Type"] = "application/json"}, body)
 end
 

@@ -100,8 +100,15 @@ try {
     });
     page.on('pageerror', (e) => consoleErrors.push(`${name}: uncaught ${e.message}`));
     page.on('requestfailed', (r) => consoleErrors.push(`${name}: request failed ${r.url()}`));
+    // What each sequence request asked for ("include"): the parts the page draws.
+    page.included = [];
+    page.on('request', (r) => {
+      if (r.method() === 'POST' && /\/v1\/(sequences|tictactoe\/move)$/.test(new URL(r.url()).pathname))
+        page.included.push(JSON.stringify(JSON.parse(r.postData() || '{}').include));
+    });
     return page;
   };
+  const drawn = JSON.stringify(['terminals', 'steps', 'trajectory', 'tree']);
 
   // --- "/": the store, the grammar, a request and its tree ---
   const page = watch(await context.newPage(), 'index');
@@ -131,6 +138,8 @@ try {
   check('selecting a node shows all its attributes', details.includes('consumed stone') && details.includes('phase'),
     details.slice(0, 120));
   await page.screenshot({path: path.join(artifacts, 'index-solved-1280x800.png'), fullPage: true});
+  check('the request asks for the parts the page draws', page.included.length > 0 &&
+    page.included.every((i) => i === drawn), page.included.join(' '));
 
   await page.click('#fill-unsolvable');
   await page.click('#run');
@@ -175,6 +184,8 @@ try {
       await game.screenshot({path: path.join(artifacts, `tictactoe-move-${moves}-1280x800.png`), fullPage: true});
     }
   }
+  check('every move asks for the parts the page draws', game.included.length === robotMoves &&
+    game.included.every((i) => i === drawn), game.included.join(' '));
   const outcome = await game.evaluate(() => document.body.dataset.outcome || '');
   check('the game ends with a result', ['robot_won', 'draw', 'person_won'].includes(outcome), outcome);
   check('an optimal robot does not lose', outcome !== 'person_won');

@@ -197,20 +197,6 @@ TEST_F(InduceTest, BadInputIsAPointedProblem) {
 }
 
 // The CLI, the other transport over the same handler: text and JSON output, and a bad file's line.
-struct Run {
-  int status;
-  std::string output;
-};
-Run run_cli(const std::string& arguments) {
-  const std::string command = mpseq_binary() + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
 TEST(InduceCliTest, TheCommandLineLearnsTheSameGrammarAsTheService) {
   const auto examples = source_dir() + "/examples/tictactoe/";
   const auto text = run_cli("induce --sequences " + examples + "moves.sequences --library " + examples +

@@ -44,6 +44,13 @@ class ServerProcess {
   std::thread reader_;
 };
 
+// `mpseq <arguments>` (stderr into the output): its exit status and what it printed.
+struct CliRun {
+  int status;
+  std::string output;
+};
+CliRun run_cli(const std::string& arguments);
+
 // The whole file as text (empty when it cannot be read).
 std::string read_text_file(const std::string& path);
 

@@ -73,6 +73,17 @@ TEST(RequestCheck, OptionsOutOfRange) {
   EXPECT_TRUE(has_problem(problems, "/n", "between 1"));
 }
 
+TEST(RequestCheck, TrajectoryPhasesOutOfRange) {
+  Fixture f;
+  Request r = f.ok();
+  r.options.trajectory_phases = {0.0, 0.5, std::nan(""), 1.5};
+  EXPECT_TRUE(has_problem(check_request(*f.g, *f.lib, r), "/options/trajectory/phases/2", "[0, 1]"));
+  r.options.trajectory_phases.assign(10001, 0.5);
+  EXPECT_TRUE(has_problem(check_request(*f.g, *f.lib, r), "/options/trajectory/phases", "limit"));
+  r.options.trajectory_phases = {0.0, 1.0};
+  EXPECT_TRUE(check_request(*f.g, *f.lib, r).empty());
+}
+
 TEST(RequestCheck, UnknownStartSymbol) {
   Fixture f;
   Request r = f.ok();
