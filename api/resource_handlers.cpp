@@ -25,7 +25,8 @@ Expected<nlohmann::json> json_upload(ResourceKind kind, std::string_view body) {
   auto json = parse_json_body(body);
   if (!json) return json.take_error();
   if (json->is_object()) json->erase("id");
-  auto valid = validate_against_schema(kind == ResourceKind::grammar ? "grammar.json" : "library.json", *json);
+  auto valid =
+      validate_against_schema(kind == ResourceKind::grammar ? "grammar.json" : "library.json", *json);
   if (!valid) return valid.error();
   return json;
 }
@@ -80,19 +81,28 @@ bool none_match(const Request& request, const std::string& etag) {
   return false;
 }
 
-bool wants_text(const Request& request) {
-  const auto& accept = request.accept;
-  return accept.find("text/plain") != std::string::npos && accept.find("application/json") == std::string::npos;
+std::string param(const Request& request, const char* name) {
+  const auto it = request.params.find(name);
+  return it == request.params.end() ? std::string() : it->second;
 }
 
-Response not_found(ResourceKind kind, const Request& request) {
-  const auto it = request.params.find("id");
-  const std::string id = it == request.params.end() ? std::string() : it->second;
-  return problem(404, "Not Found", std::string("no ") + to_string(kind) + " with id or name '" + id + "'",
-                 {Problem{"", std::string("unknown ") + to_string(kind)}}, request.request_id);
+bool wants_text(const Request& request) {
+  const auto& accept = request.accept;
+  return accept.find("text/plain") != std::string::npos &&
+         accept.find("application/json") == std::string::npos;
 }
 
 }  // namespace
+
+Response missing_resource(const ResourceStore& store, ResourceKind kind, std::string_view id_or_name,
+                          const std::string& request_id) {
+  // A shared store that cannot be asked now does not know that the resource is absent: the client
+  // retries (503 + Retry-After) instead of concluding from a 404 that the upload was lost.
+  if (auto reachable = store.check(); !reachable) return problem(reachable.error(), request_id);
+  return problem(404, "Not Found",
+                 std::string("no ") + to_string(kind) + " with id or name '" + std::string(id_or_name) + "'",
+                 {Problem{"", std::string("unknown ") + to_string(kind)}}, request_id);
+}
 
 std::string sha256_hex(std::string_view data) {
   unsigned char digest[EVP_MAX_MD_SIZE];
@@ -119,7 +129,8 @@ Expected<StoredResource> prepare_resource(ResourceKind kind, const Request& requ
   if (kind == ResourceKind::grammar) {
     if (is_text_notation(request.content_type)) {
       if (request.body.size() > kMaxBodyBytes)
-        return Error{ErrorCode::limit_exceeded, "grammar larger than the limit", {Problem{"", "body too large"}}};
+        return Error{
+            ErrorCode::limit_exceeded, "grammar larger than the limit", {Problem{"", "body too large"}}};
       return build_grammar(request.body);
     }
     auto json = json_upload(kind, request.body);
@@ -131,8 +142,10 @@ Expected<StoredResource> prepare_resource(ResourceKind kind, const Request& requ
   return build_library(*json);
 }
 
-Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id, const std::string& canonical) {
-  if (sha256_hex(canonical) != id) return Error{ErrorCode::internal, "stored content does not hash to its id " + id, {}};
+Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id,
+                                       const std::string& canonical) {
+  if (sha256_hex(canonical) != id)
+    return Error{ErrorCode::internal, "stored content does not hash to its id " + id, {}};
   Expected<StoredResource> record = Error{ErrorCode::internal, "", {}};
   if (kind == ResourceKind::grammar) {
     record = build_grammar(canonical);
@@ -143,8 +156,10 @@ Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id,
   }
   if (!record) return record;
   if (record->id != id)
-    return Error{ErrorCode::internal, "stored " + std::string(to_string(kind)) + " " + id +
-                                          " no longer canonicalises to itself (format changed?)", {}};
+    return Error{ErrorCode::internal,
+                 "stored " + std::string(to_string(kind)) + " " + id +
+                     " no longer canonicalises to itself (format changed?)",
+                 {}};
   return record;
 }
 
@@ -228,8 +243,10 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
     std::size_t parsed = 0;
     const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
     if (ec != std::errc() || end != v.data() + v.size() || parsed < 1 || parsed > kMaxPageSize)
-      problems.push_back({"/query/limit", "limit must be an integer from 1 to " + std::to_string(kMaxPageSize)});
-    else limit = parsed;
+      problems.push_back(
+          {"/query/limit", "limit must be an integer from 1 to " + std::to_string(kMaxPageSize)});
+    else
+      limit = parsed;
   }
   if (auto it = request.query.find("cursor"); it != request.query.end()) {
     const auto& v = it->second;
@@ -239,6 +256,8 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
   }
   if (!problems.empty())
     return problem(400, "Bad Request", problems.front().message, problems, request.request_id);
+  // A shared store that is away would list only what this replica holds: a partial page read as whole.
+  if (auto reachable = store.check(); !reachable) return problem(reachable.error(), request.request_id);
   const auto page = store.list(kind, after, limit);
   nlohmann::json items = nlohmann::json::array();
   for (const auto& r : page.items) items.push_back(resource_summary(*r));
@@ -247,8 +266,8 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
   if (page.next) {
     const auto cursor = std::to_string(*page.next);
     body["next"] = cursor;
-    r.headers.emplace_back("Link", "<" + std::string(collection_path(kind)) + "?limit=" + std::to_string(limit) +
-                                       "&cursor=" + cursor + ">; rel=\"next\"");
+    r.headers.emplace_back("Link", "<" + std::string(collection_path(kind)) + "?limit=" +
+                                       std::to_string(limit) + "&cursor=" + cursor + ">; rel=\"next\"");
   }
   r.status = 200;
   r.body = body.dump();
@@ -256,9 +275,9 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
 }
 
 Response handle_get(const ResourceStore& store, ResourceKind kind, const Request& request) {
-  const auto it = request.params.find("id");
-  const auto resource = it == request.params.end() ? nullptr : store.find(kind, it->second);
-  if (!resource) return not_found(kind, request);
+  const std::string id = param(request, "id");
+  const auto resource = store.find(kind, id);
+  if (!resource) return missing_resource(store, kind, id, request.request_id);
   const bool text = kind == ResourceKind::grammar && wants_text(request);
   const auto etag = etag_for(*resource, text);
   Response r;
@@ -281,12 +300,12 @@ Response handle_get(const ResourceStore& store, ResourceKind kind, const Request
 }
 
 Response handle_delete(ResourceStore& store, ResourceKind kind, const Request& request) {
-  const auto it = request.params.find("id");
-  const auto resource = it == request.params.end() ? nullptr : store.find(kind, it->second);
-  if (!resource) return not_found(kind, request);
+  const std::string id = param(request, "id");
+  const auto resource = store.find(kind, id);
+  if (!resource) return missing_resource(store, kind, id, request.request_id);
   auto removed = store.remove(kind, resource->id);
   if (!removed) return problem(removed.error(), request.request_id);
-  if (!*removed) return not_found(kind, request);
+  if (!*removed) return missing_resource(store, kind, id, request.request_id);
   Response r;
   r.status = 204;
   r.content_type.clear();

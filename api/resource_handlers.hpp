@@ -22,7 +22,8 @@ bool is_content_id(std::string_view text);
 // into a record with id, name, canonical JSON and the immutable model. A client-sent "id" is ignored.
 Expected<StoredResource> prepare_resource(ResourceKind kind, const Request& request);
 // Rebuilds a record from stored canonical JSON (at start), checking that it still hashes to `id`.
-Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id, const std::string& canonical);
+Expected<StoredResource> load_resource(ResourceKind kind, const std::string& id,
+                                       const std::string& canonical);
 
 // The resource as clients see it: the canonical JSON with "id" added.
 nlohmann::json resource_json(const StoredResource& resource);
@@ -41,6 +42,10 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
 Response handle_get(const ResourceStore& store, ResourceKind kind, const Request& request);
 // DELETE /v1/{grammars,libraries}/{id}: 204 or 404.
 Response handle_delete(ResourceStore& store, ResourceKind kind, const Request& request);
+// The answer for an id or name the store did not find: 404, or the store's 503 when it cannot be
+// asked now (a shared store whose database is away).
+Response missing_resource(const ResourceStore& store, ResourceKind kind, std::string_view id_or_name,
+                          const std::string& request_id);
 
 // Default and maximum page sizes of a listing.
 inline constexpr std::size_t kDefaultPageSize = 100;

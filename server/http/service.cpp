@@ -233,10 +233,9 @@ void Service::add_routes() {
   const auto grammar_operation = [this](std::string kind) {
     return [this, kind](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
       const auto rid = m.request_id;
-      auto stored = attached_store()->find(ResourceKind::grammar, m.params.at("id"));
-      if (!stored)
-        return api::problem(404, "Not Found", "no grammar with id or name '" + m.params.at("id") + "'",
-                            {Problem{"", "unknown grammar"}}, rid);
+      const auto* store = attached_store();
+      auto stored = store->find(ResourceKind::grammar, m.params.at("id"));
+      if (!stored) return api::missing_resource(*store, ResourceKind::grammar, m.params.at("id"), rid);
       auto request = to_api(req, m, rid);
       auto grammar = stored->grammar;
       return evaluate(req, kind, rid, [kind, grammar, request](const api::Context&) {
@@ -258,11 +257,10 @@ void Service::add_routes() {
   r.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
               [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
                 const auto rid = m.request_id;
-                auto stored = attached_store()->find(ResourceKind::library, m.params.at("id"));
+                const auto* store = attached_store();
+                auto stored = store->find(ResourceKind::library, m.params.at("id"));
                 if (!stored)
-                  return api::problem(404, "Not Found",
-                                      "no library with id or name '" + m.params.at("id") + "'",
-                                      {Problem{"", "unknown library"}}, rid);
+                  return api::missing_resource(*store, ResourceKind::library, m.params.at("id"), rid);
                 auto request = to_api(req, m, rid);
                 auto library = stored->library;
                 return evaluate(req, "condition", rid, [library, request](const api::Context&) {

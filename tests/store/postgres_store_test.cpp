@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "api/resource_handlers.hpp"
 #include "server/store/shared_job_queue.hpp"
 #include "store/store_backends.hpp"
 
@@ -181,6 +182,28 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   ASSERT_TRUE(by_name);
   EXPECT_EQ(by_name->id, put->resource->id);
   ASSERT_TRUE(by_name->grammar);
+  // Over HTTP: the known model is served, while a name this replica never loaded and a listing, which
+  // only the database can answer, are 503 + Retry-After, never a 404 or a partial page.
+  const auto get = [&](const std::string& id) {
+    api::Request request;
+    request.params["id"] = id;
+    return api::handle_get(store, ResourceKind::grammar, request);
+  };
+  const auto retry_after = [](const api::Response& r) {
+    for (const auto& [name, value] : r.headers)
+      if (name == "Retry-After") return true;
+    return false;
+  };
+  EXPECT_EQ(get("kept").status, 200);
+  const auto unknown = get("never-loaded-here");
+  EXPECT_EQ(unknown.status, 503) << unknown.body;
+  EXPECT_TRUE(retry_after(unknown));
+  const auto listing = api::handle_list(store, ResourceKind::grammar, api::Request{});
+  EXPECT_EQ(listing.status, 503) << listing.body;
+  EXPECT_TRUE(retry_after(listing));
+  api::Request removal;
+  removal.params["id"] = "never-loaded-here";
+  EXPECT_EQ(api::handle_delete(store, ResourceKind::grammar, removal).status, 503);
   for (int i = 0; i < 20; ++i) EXPECT_FALSE(store.put(grammar_named("new", "n")));  // within the backoff
 
   ASSERT_TRUE(pg->start());
@@ -192,6 +215,7 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   EXPECT_TRUE(back->created);
   EXPECT_TRUE(store.check());
   EXPECT_EQ(store.count(ResourceKind::grammar), 2u);
+  EXPECT_EQ(get("never-loaded-here").status, 404);  // the database is back and knows it is absent
 }
 
 }  // namespace
