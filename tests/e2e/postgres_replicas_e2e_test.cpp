@@ -72,31 +72,35 @@ class PostgresReplicas : public ::testing::Test {
     c.set_connection_timeout(5, 0);
     return c;
   }
-  // GET url until its status is none of queued, running, cancelling (or ~20 s pass).
-  static json poll_to_end(httplib::Client& c, const std::string& url) {
+  // GET url until the job status satisfies `done` (or ~20 s pass); the last status read.
+  template <class Done>
+  static json poll_until(httplib::Client& c, const std::string& url, Done done,
+                         std::chrono::milliseconds step) {
     json last;
     for (int i = 0; i < 400; ++i) {
       auto g = c.Get(url);
       if (g && g->status == 200) {
         last = json::parse(g->body, nullptr, false);
-        const auto s = last.value("status", "");
-        if (s != "queued" && s != "running" && s != "cancelling") return last;
+        if (done(last)) return last;
       }
-      std::this_thread::sleep_for(50ms);
+      std::this_thread::sleep_for(step);
     }
     return last;
   }
+  static json poll_to_end(httplib::Client& c, const std::string& url) {
+    return poll_until(
+        c, url,
+        [](const json& j) {
+          const auto s = j.value("status", "");
+          return s != "queued" && s != "running" && s != "cancelling";
+        },
+        50ms);
+  }
   static json wait_running(httplib::Client& c, const std::string& url) {
-    json status;
-    for (int i = 0; i < 400; ++i) {
-      auto g = c.Get(url);
-      if (g && g->status == 200) {
-        status = json::parse(g->body, nullptr, false);
-        if (status["status"] == "running" && status["progress"]["proposals"].get<int>() > 0) return status;
-      }
-      std::this_thread::sleep_for(25ms);
-    }
-    return status;
+    return poll_until(
+        c, url,
+        [](const json& j) { return j["status"] == "running" && j["progress"]["proposals"].get<int>() > 0; },
+        25ms);
   }
   std::unique_ptr<testing::PostgresServer> pg_;
   std::string database_;
