@@ -160,7 +160,7 @@ Expected<Resources> resources(const Context& ctx) {
 // The sequence request of a move, as POST /v1/sequences would read it from {"grammar": "tictactoe",
 // "library": "tictactoe", "transition": home, "targets": {"field": [field], "stone": [stone]},
 // "mode": "sample", "n": 1, "seed": seed, "options": options, "include": include} (targets in that order, a
-// JSON object's), built without that JSON. tests/tasks/tictactoe_handlers_test.cpp holds the two equal.
+// JSON object's), built without that JSON. tests/api/tictactoe_handlers_test.cpp holds the two equal.
 Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, const ttt::Stone& stone,
                                const ttt::LabelledLocation& field, const MoveRequest& m) {
   SequenceJob job;

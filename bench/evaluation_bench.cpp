@@ -18,8 +18,8 @@
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
 #include "engine/primitives/promp.hpp"
-#include "tests/support/example_catalog.hpp"
-#include "tests/support/pick_and_place.hpp"  // the grammar (4) fixture the tests use
+#include "tests/support/api/example_catalog.hpp"
+#include "tests/support/evaluation/pick_and_place.hpp"  // the grammar (4) fixture the tests use
 
 namespace {
 

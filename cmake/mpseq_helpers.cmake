@@ -27,13 +27,14 @@ function(mpseq_include target)
   endif()
 endfunction()
 
-# One GoogleTest executable per test folder: tests/<name>/*.cpp -> mpseq_<name>_tests.
+# One GoogleTest executable per test folder: tests/<name>/*.cpp -> mpseq_<name>_tests, linking what
+# follows the name (its module and the fixtures of tests/support it uses) and nothing else.
 function(mpseq_test_suite name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT srcs)
     return()
   endif()
   add_executable(mpseq_${name}_tests ${srcs})
-  target_link_libraries(mpseq_${name}_tests PRIVATE mpseq_test_support ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(mpseq_${name}_tests PRIVATE mpseq_test_base ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
   gtest_discover_tests(mpseq_${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()

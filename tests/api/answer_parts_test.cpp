@@ -18,7 +18,7 @@
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
-#include "tests/support/example_catalog.hpp"
+#include "tests/support/api/example_catalog.hpp"
 
 namespace mpseq::api {
 namespace {

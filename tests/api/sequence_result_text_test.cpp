@@ -17,16 +17,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/array_text_cache.hpp"
 #include "api/json_text.hpp"
 #include "api/json_writer.hpp"
 #include "api/library_json.hpp"
 #include "api/sequence_json.hpp"
 #include "api/sequence_result_text.hpp"
-#include "api/array_text_cache.hpp"
 #include "engine/core/random.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/grammar/attribute_program.hpp"
-#include "support/pick_and_place.hpp"
+#include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::api {
 namespace {

@@ -8,7 +8,6 @@
 #include <set>
 #include <sstream>
 
-#include "api/grammar_json.hpp"
 #include "engine/derivation/sampler.hpp"
 #include "engine/grammar/attribute_program.hpp"
 #include "engine/grammar/notation.hpp"
@@ -282,19 +281,6 @@ TEST(AttributeSampler, ConditionsThatWouldRecurseForeverStopAtTheBounds) {
   ASSERT_FALSE(w);
   EXPECT_EQ(w.error().code, ErrorCode::budget_exhausted);
   EXPECT_NE(w.error().message.find("within 1000 rule choices"), std::string::npos) << w.error().message;
-}
-
-TEST(AttributeSampler, DerivationJsonShowsTheValuesAtEachNode) {
-  const Grammar g = build(read_example("anbncn/paper_eq3.txt"));
-  auto s = sample(g, 1, 4);
-  ASSERT_TRUE(s);
-  const auto j = api::derivation_to_json(g, (*s)[0].tree);
-  EXPECT_FALSE(j.contains("attributes"));  // START has none declared
-  const auto& a = j["children"][0];
-  ASSERT_TRUE(a.contains("attributes")) << a.dump();
-  EXPECT_EQ(a["attributes"]["max_depth"], 3);
-  EXPECT_EQ(a["attributes"]["depth"], static_cast<int>((*s)[0].terminals.size() / 2));
-  EXPECT_FALSE(a["children"][0].contains("attributes"));  // a terminal
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "support/pick_and_place.hpp"
+#include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::derivation {
 namespace {

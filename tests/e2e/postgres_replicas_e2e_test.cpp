@@ -1,5 +1,5 @@
 // End-to-end: two real `mpseq serve` replicas on one real PostgreSQL (started by the test, see
-// tests/support/postgres_server.hpp). What one replica is told, the other knows: uploads, names,
+// tests/support/store/postgres_server.hpp). What one replica is told, the other knows: uploads, names,
 // deletes, sequence results, and jobs — polled and cancelled through either, and finished by the
 // survivor when the replica running one is killed. An outage of the database is answered 503 with
 // Retry-After, and the replicas resume by themselves.
@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server_process.hpp"
-#include "support/postgres_server.hpp"
+#include "support/store/postgres_server.hpp"
 
 namespace mpseq::e2e {
 namespace {

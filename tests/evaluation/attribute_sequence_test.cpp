@@ -1,6 +1,6 @@
 // User attributes alongside the movement-primitive scheme: a pick-and-place loop bounded by a
 // max_repetitions attribute, evaluated in the same left-to-right pass (sample, most probable, top-k),
-// its values in the parse tree and the response JSON, and a failed condition explained.
+// its values in the parse tree, and a failed condition explained.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,47 +8,19 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "api/library_json.hpp"
-#include "api/sequence_handler.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/grammar/attribute_program.hpp"
-#include "support/pick_and_place.hpp"
+#include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::evaluation {
 namespace {
 
-using nlohmann::json;
 using testing::make_grammar;
 using testing::make_point;
 using testing::pick_and_place_library;
 using testing::Scene;
 
-// Grammar (4) inside a loop: MOVES repeats MOVE while its inherited `left` allows; `done` counts the
-// moves made.
-const std::string kLoop = R"(@name pick_and_place_loop
-@attribute START inherited int max_repetitions = 2
-@attribute MOVES inherited int left
-@attribute MOVES synthesized int done
-
-START -> MOVES (1.00)
-  MOVES.left = START.max_repetitions
-MOVES -> MOVE (0.50)
-  MOVES.done = 1
-MOVES -> MOVE MOVES (0.50)
-  MOVES2.left = MOVES1.left - 1
-  MOVES1.done = MOVES2.done + 1
-  cond(MOVES1.left > 1)
-MOVE -> pick_near TO (0.40) | pick_far TO (0.60)
-TO -> LEFT home (0.47) | RIGHT home (0.53)
-LEFT -> close place_left open (1.00)
-RIGHT -> close place_right open (1.00)
-@terminal pick_near keywords=stone
-@terminal pick_far keywords=stone
-@terminal place_left keywords=field
-@terminal place_right keywords=field
-)";
+const std::string kLoop(testing::kPickAndPlaceLoopGrammar);
 
 // Three stones and three fields: enough for three moves, so only the attribute bounds the loop.
 Request three_moves_request(const primitives::Library& library) {
@@ -153,33 +125,6 @@ TEST(AttributeSequence, AConditionNoDerivationMeetsIsExplained) {
     }
   EXPECT_TRUE(found);
   EXPECT_NE(result->reason.find("cond(MOVES.done == 3) is false"), std::string::npos) << result->reason;
-}
-
-TEST(AttributeSequence, ResponseJsonShowsTheValuesUnderEachNodesAttributes) {
-  const auto library = pick_and_place_library();
-  json body = {{"grammar", kLoop},
-               {"library", api::library_to_json(*library)},
-               {"transition", {{"x", 0.30}, {"y", 0.0}, {"z", 0.30}, {"gripper", 1.0}}},
-               {"targets",
-                {{"stone",
-                  {{{"point", {{"x", 0.72}, {"y", 0.30}, {"z", 0.02}}}},
-                   {{"point", {{"x", 0.42}, {"y", 0.27}, {"z", 0.02}}}}}},
-                 {"field",
-                  {{{"point", {{"x", 0.50}, {"y", -0.30}, {"z", 0.02}}}},
-                   {{"point", {{"x", 0.50}, {"y", -0.18}, {"z", 0.02}}}}}}}},
-               {"mode", "most_probable"},
-               {"seed", 1}};
-  api::Request r;
-  r.body = body.dump();
-  const api::Response response = api::handle_sequence(r, api::Context{});
-  ASSERT_EQ(response.status, 200) << response.body;
-  const json out = json::parse(response.body);
-  ASSERT_EQ(out["status"], "solved") << response.body;
-  const json& tree = out["sequences"][0]["tree"];
-  EXPECT_EQ(tree["attributes"]["values"], json({{"max_repetitions", 2}}));
-  EXPECT_EQ(tree["children"][0]["attributes"]["values"], json({{"left", 2}, {"done", 1}}));
-  EXPECT_TRUE(tree["children"][0]["attributes"].contains("in"));  // the MP scheme's values stay
-  EXPECT_FALSE(tree["children"][0]["children"][0]["attributes"].contains("values"));  // MOVE has none
 }
 
 }  // namespace

@@ -11,9 +11,9 @@
 
 #include "engine/core/random.hpp"
 #include "engine/evaluation/evaluate.hpp"
-#include "support/brute_force.hpp"
-#include "support/pick_and_place.hpp"
-#include "support/worlds.hpp"
+#include "support/evaluation/brute_force.hpp"
+#include "support/evaluation/pick_and_place.hpp"
+#include "support/primitives/worlds.hpp"
 
 namespace mpseq::evaluation {
 namespace {

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "engine/evaluation/evaluate.hpp"
-#include "support/pick_and_place.hpp"
-#include "support/worlds.hpp"
+#include "support/evaluation/pick_and_place.hpp"
+#include "support/primitives/worlds.hpp"
 
 namespace mpseq::evaluation {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
-#include "support/pick_and_place.hpp"
-#include "support/worlds.hpp"
+#include "support/evaluation/pick_and_place.hpp"
+#include "support/primitives/worlds.hpp"
 
 namespace mpseq::evaluation {
 namespace {

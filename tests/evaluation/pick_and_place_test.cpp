@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/evaluation/evaluate.hpp"
-#include "support/pick_and_place.hpp"
+#include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::evaluation {
 namespace {

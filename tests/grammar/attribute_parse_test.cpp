@@ -1,29 +1,28 @@
 // Parsing with user attributes: the most probable context-free parse is evaluated in the same pass
-// and checked against the conditions; the parse and sample handlers show the values and the verdict.
+// and checked against the conditions.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "api/grammar_handlers.hpp"
-#include "api/grammar_json.hpp"
 #include "engine/grammar/attribute_program.hpp"
+#include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
+#include "engine/grammar/validation.hpp"
 
 namespace mpseq::grammar {
 namespace {
-
-using nlohmann::json;
 
 std::shared_ptr<const Grammar> anbncn() {
   std::ifstream in(std::string(MPSEQ_SOURCE_DIR) + "/examples/anbncn/anbncn.txt");
   std::stringstream s;
   s << in.rdbuf();
-  auto g = api::load_grammar(s.str());
+  auto spec = parse_notation(s.str());
+  EXPECT_TRUE(spec) << (spec ? "" : spec.error().message);
+  EXPECT_TRUE(validate(*spec).empty());
+  auto g = Grammar::build(std::move(*spec));
   EXPECT_TRUE(g) << (g ? "" : g.error().message);
-  return *g;
+  return std::make_shared<const Grammar>(std::move(*g));
 }
 
 std::vector<std::string> letters(const std::string& w) {
@@ -61,41 +60,6 @@ TEST(AttributeParse, TheConditionsDecideWhatTheContextFreeParseAccepts) {
   ASSERT_TRUE(check(*g, "aaabbbccc", &tree).ok);
   const auto& root = tree.nodes[0];
   EXPECT_EQ(tree.nodes[root.children[0]].attributes[1], Value::integer(3));  // A.n
-}
-
-TEST(AttributeParse, HandlersReportTheVerdictAndTheValues) {
-  const auto g = anbncn();
-  api::Request r;
-  r.body = json({{"sequence", letters("aabbc")}}).dump();
-  auto response = api::handle_parse(*g, r);
-  ASSERT_EQ(response.status, 200) << response.body;
-  json out = json::parse(response.body);
-  EXPECT_EQ(out["best"]["conditions"],
-            json({{"hold", false}, {"reason", "in a rule of 'C': cond(C.n == 1) is false"}}));
-
-  r.body = json({{"sequence", letters("aabbcc")}}).dump();
-  out = json::parse(api::handle_parse(*g, r).body);
-  EXPECT_EQ(out["best"]["conditions"], json({{"hold", true}}));
-  EXPECT_EQ(out["best"]["tree"]["children"][0]["attributes"], json({{"max_depth", 5}, {"n", 2}}));
-
-  r.body = json({{"n", 20}, {"seed", 3}}).dump();
-  response = api::handle_sample(*g, r);
-  ASSERT_EQ(response.status, 200) << response.body;
-  out = json::parse(response.body);
-  for (const auto& s : out["samples"]) {
-    const std::size_t k = s["terminals"].size() / 3;
-    EXPECT_EQ(s["tree"]["children"][1]["attributes"]["n"], k);
-  }
-}
-
-TEST(AttributeParse, PlainGrammarsAnswerAsBefore) {
-  auto g = api::load_grammar("START -> A (1.00)\nA -> a b (0.70) | a A b (0.30)\n");
-  ASSERT_TRUE(g);
-  api::Request r;
-  r.body = json({{"sequence", {"a", "a", "b", "b"}}}).dump();
-  const json out = json::parse(api::handle_parse(**g, r).body);
-  EXPECT_FALSE(out["best"].contains("conditions"));
-  EXPECT_FALSE(out["best"]["tree"]["children"][0].contains("attributes"));
 }
 
 }  // namespace

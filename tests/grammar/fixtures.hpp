@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,27 @@ inline const char* kPaperGrammar4 =
     "TO -> LEFT home (0.47) | RIGHT home (0.53)\n"
     "LEFT -> close place_left open (1.00)\n"
     "RIGHT -> close place_right open (1.00)\n";
+
+// The paper's equation (3) in the text notation, with a comment inside a statement.
+inline const char* kEq3 =
+    "@attribute A inherited int max_depth = 3\n"
+    "@attribute A synthesized int depth\n"
+    "START -> A (1.00)\n"
+    "A -> a b (0.70)\n"
+    "  A.depth = 1\n"
+    "A -> a A b (0.30)\n"
+    "  A1.depth = A2.depth + 1   # the paper's occurrences\n"
+    "  A2.max_depth = A1.max_depth - 1\n"
+    "  cond(A1.max_depth > 0)\n";
+
+// The text of examples/<path>.
+inline std::string read_example(const std::string& path) {
+  std::ifstream in(std::string(MPSEQ_SOURCE_DIR) + "/examples/" + path);
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_FALSE(s.str().empty()) << path;
+  return s.str();
+}
 
 inline Grammar make_grammar(const std::string& text) {
   auto spec = parse_notation(text);

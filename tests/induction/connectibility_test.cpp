@@ -2,7 +2,7 @@
 // each other when the second cannot start where the first ends; without the library it may.
 #include "engine/induction/connectibility.hpp"
 #include "induction/fixtures.hpp"
-#include "support/promp_builder.hpp"
+#include "support/primitives/promp_builder.hpp"
 
 namespace mpseq::induction::testing {
 namespace {

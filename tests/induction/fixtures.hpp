@@ -9,9 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "api/grammar_json.hpp"
 #include "engine/derivation/sampler.hpp"
+#include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
+#include "engine/grammar/validation.hpp"
 #include "engine/induction/candidate_grammar.hpp"
 #include "engine/induction/induce.hpp"
 
@@ -33,10 +34,17 @@ inline SequenceCorpus corpus_of(const std::vector<std::string>& lines, std::uint
   return c;
 }
 
+// A grammar in the text notation, validated and built; nullptr (failing the test) when invalid.
 inline std::shared_ptr<const grammar::Grammar> load(const std::string& text) {
-  auto g = api::load_grammar(text);
+  auto spec = grammar::parse_notation(text);
+  EXPECT_TRUE(spec) << (spec ? "" : spec.error().message);
+  if (!spec) return nullptr;
+  const auto problems = grammar::validate(*spec);
+  for (const auto& p : problems) ADD_FAILURE() << p.where << ": " << p.message;
+  if (!problems.empty()) return nullptr;
+  auto g = grammar::Grammar::build(std::move(*spec));
   EXPECT_TRUE(g) << (g ? "" : g.error().message);
-  return g ? *g : nullptr;
+  return g ? std::make_shared<const grammar::Grammar>(std::move(*g)) : nullptr;
 }
 
 inline std::shared_ptr<const grammar::Grammar> build(const grammar::GrammarSpec& spec) {
@@ -63,6 +71,16 @@ inline SequenceCorpus corpus_of(const std::vector<Sentence>& sentences) {
   for (std::size_t k = 0; k < sentences.size(); ++k)
     c.sequences.push_back({sentences[k], 1, std::to_string(k + 1)});
   return c;
+}
+
+// Forty tic-tac-toe moves of four kinds, one of them two moves long: the determinism tests' input.
+inline SequenceCorpus four_moves_corpus() {
+  std::vector<std::string> lines;
+  const char* moves[] = {"pick_far close place_left open home", "pick_near close place_right open home",
+                         "pick_far close place_right open home",
+                         "pick_near close place_left open pick_far close place_right open home"};
+  for (int k = 0; k < 40; ++k) lines.push_back(moves[(k * 7) % 4]);
+  return corpus_of(lines);
 }
 
 // The probability the grammar gives the sentence (0 outside its language or with unknown terminals).
@@ -101,7 +119,7 @@ inline InductionResult learn(const SequenceCorpus& corpus, const InductionOption
 }
 
 inline std::string text(const grammar::GrammarSpec& spec) {
-  return api::grammar_to_text(spec);
+  return grammar::print_notation(spec);
 }
 
 // The candidate grammar as a GrammarSpec with exactly the given probabilities (N0 is the start).

@@ -1,46 +1,18 @@
-// DMP: learning, generalisation to a new start and goal, its reachability rule and serialisation.
+// DMP: learning, generalisation to a new start and goal, and its reachability rule.
 #include <cmath>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
-#include "api/library_json.hpp"
 #include "engine/primitives/dmp.hpp"
 #include "tests/primitives/fixtures.hpp"
+#include "tests/support/primitives/reaching_demonstrations.hpp"
 
 namespace mpseq::primitives {
 namespace {
 
+using mpseq::testing::learned_dmp;
+using mpseq::testing::reaching_demonstrations;
 using testing::make_point;
-
-// A minimum-jerk reach from a to b with a lateral bump in y; demonstrations vary start and goal.
-std::vector<Demonstration> reaching_demonstrations(Random& rng, int count) {
-  std::vector<Demonstration> demos;
-  for (int k = 0; k < count; ++k) {
-    const Eigen::Vector2d a(0.1 * rng.normal(), 0.1 * rng.normal());
-    const Eigen::Vector2d b(1.0 + 0.1 * rng.normal(), 0.5 + 0.1 * rng.normal());
-    const int t = 80 + static_cast<int>(rng.below(40));
-    Demonstration d;
-    d.points.resize(t, 2);
-    for (int i = 0; i < t; ++i) {
-      const double z = static_cast<double>(i) / (t - 1);
-      const double s = 10 * std::pow(z, 3) - 15 * std::pow(z, 4) + 6 * std::pow(z, 5);
-      d.points.row(i) = (a + s * (b - a)).transpose();
-      d.points(i, 1) += 0.3 * std::sin(M_PI * z);
-    }
-    demos.push_back(std::move(d));
-  }
-  return demos;
-}
-
-std::shared_ptr<const DMP> learned_dmp() {
-  Random rng(51);
-  LearnOptions options;
-  options.basis.n = 20;
-  auto dmp = learn_dmp(reaching_demonstrations(rng, 8), 2, options);
-  EXPECT_TRUE(dmp.has_value()) << (dmp ? "" : dmp.error().message);
-  return dmp.value();
-}
 
 TEST(DMP, ReproducesTheDemonstrationShape) {
   const auto dmp = learned_dmp();
@@ -144,32 +116,6 @@ TEST(DMP, ConditioningInBetweenIsAClearError) {
   auto r = dmp->condition(make_point({0}, {0.5}), 0.5);
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("phase 0"), std::string::npos);
-}
-
-TEST(DMP, RoundTripsThroughLibraryJson) {
-  const auto dmp = learned_dmp();
-  const nlohmann::json form = api::primitive_to_json(*dmp);
-  EXPECT_EQ(form["type"], "dmp");
-  auto back = api::primitive_from_json(form, {"x", "y"}, "/primitives/reach");
-  ASSERT_TRUE(back.has_value()) << back.error().message;
-  EXPECT_EQ(api::primitive_to_json(**back), form);
-  EXPECT_LT(((*back)->state(0.3).mean - dmp->state(0.3).mean).cwiseAbs().maxCoeff(), 1e-12);
-  // Bad fields are named.
-  nlohmann::json bad = form;
-  bad["goal"]["cov"][0][0] = -1.0;
-  auto e = api::primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
-  ASSERT_FALSE(e.has_value());
-  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/goal/cov");
-  bad = form;
-  bad["weights"].erase(0);
-  e = api::primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
-  ASSERT_FALSE(e.has_value());
-  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/weights");
-  bad = form;
-  bad["gains"]["stiffness"] = 0.0;
-  e = api::primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
-  ASSERT_FALSE(e.has_value());
-  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/gains/stiffness");
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // One behaviour for both stores: the same typed suite runs against SQLite and a real PostgreSQL
-// (started by the test, see tests/support/postgres_server.hpp). "b" is a second replica where
+// (started by the test, see tests/support/store/postgres_server.hpp). "b" is a second replica where
 // the backend has replicas, so what one replica writes is asserted visible through the other.
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 #include "api/resource_handlers.hpp"
 #include "server/store/postgres_store.hpp"
 #include "server/store/sqlite_store.hpp"
-#include "support/postgres_server.hpp"
+#include "support/store/postgres_server.hpp"
 
 namespace mpseq::testing {
 

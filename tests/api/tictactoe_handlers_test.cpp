@@ -15,7 +15,7 @@
 #include "engine/primitives/adaptation_cache.hpp"
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
-#include "tests/support/example_catalog.hpp"
+#include "tests/support/api/example_catalog.hpp"
 
 namespace mpseq::tasks::tictactoe {
 namespace {

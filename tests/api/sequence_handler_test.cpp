@@ -10,7 +10,7 @@
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
-#include "support/pick_and_place.hpp"
+#include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::api {
 namespace {
@@ -252,6 +252,34 @@ TEST(SequenceApi, ATerminalWithoutAPrimitiveIsLocatedInTheGrammar) {
   ASSERT_EQ(r.status, 422);
   EXPECT_THAT(r.body, HasSubstr("terminal 'home' runs primitive 'home'"));
   EXPECT_THAT(pointers(r), ::testing::Contains(::testing::StartsWith("/grammar")));
+}
+
+// User attributes in the answer: each node's values beside the scheme's own.
+TEST(AttributeSequence, ResponseJsonShowsTheValuesUnderEachNodesAttributes) {
+  const auto library = testing::pick_and_place_library();
+  json body = {{"grammar", std::string(testing::kPickAndPlaceLoopGrammar)},
+               {"library", api::library_to_json(*library)},
+               {"transition", {{"x", 0.30}, {"y", 0.0}, {"z", 0.30}, {"gripper", 1.0}}},
+               {"targets",
+                {{"stone",
+                  {{{"point", {{"x", 0.72}, {"y", 0.30}, {"z", 0.02}}}},
+                   {{"point", {{"x", 0.42}, {"y", 0.27}, {"z", 0.02}}}}}},
+                 {"field",
+                  {{{"point", {{"x", 0.50}, {"y", -0.30}, {"z", 0.02}}}},
+                   {{"point", {{"x", 0.50}, {"y", -0.18}, {"z", 0.02}}}}}}}},
+               {"mode", "most_probable"},
+               {"seed", 1}};
+  api::Request r;
+  r.body = body.dump();
+  const api::Response response = api::handle_sequence(r, api::Context{});
+  ASSERT_EQ(response.status, 200) << response.body;
+  const json out = json::parse(response.body);
+  ASSERT_EQ(out["status"], "solved") << response.body;
+  const json& tree = out["sequences"][0]["tree"];
+  EXPECT_EQ(tree["attributes"]["values"], json({{"max_repetitions", 2}}));
+  EXPECT_EQ(tree["children"][0]["attributes"]["values"], json({{"left", 2}, {"done", 1}}));
+  EXPECT_TRUE(tree["children"][0]["attributes"].contains("in"));  // the MP scheme's values stay
+  EXPECT_FALSE(tree["children"][0]["children"][0]["attributes"].contains("values"));  // MOVE has none
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "api/library_json.hpp"
 #include "engine/primitives/promp.hpp"
+#include "tests/support/primitives/reaching_demonstrations.hpp"
 
 namespace mpseq::api {
 namespace {
@@ -202,6 +203,33 @@ TEST(PointJson, TrajectoryAndPointShapes) {
   EXPECT_EQ(j["phase"], json({0.0, 1.0}));
   EXPECT_EQ(j["mean"]["x"], json({1.0, 3.0}));
   EXPECT_EQ(j["std"]["y"], json({0.2, 0.4}));
+}
+
+// A DMP in the library JSON: an exact round trip, and each bad field named by its pointer.
+TEST(DMP, RoundTripsThroughLibraryJson) {
+  const auto dmp = testing::learned_dmp();
+  const nlohmann::json form = primitive_to_json(*dmp);
+  EXPECT_EQ(form["type"], "dmp");
+  auto back = primitive_from_json(form, {"x", "y"}, "/primitives/reach");
+  ASSERT_TRUE(back.has_value()) << back.error().message;
+  EXPECT_EQ(primitive_to_json(**back), form);
+  EXPECT_LT(((*back)->state(0.3).mean - dmp->state(0.3).mean).cwiseAbs().maxCoeff(), 1e-12);
+  // Bad fields are named.
+  nlohmann::json bad = form;
+  bad["goal"]["cov"][0][0] = -1.0;
+  auto e = primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
+  ASSERT_FALSE(e.has_value());
+  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/goal/cov");
+  bad = form;
+  bad["weights"].erase(0);
+  e = primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
+  ASSERT_FALSE(e.has_value());
+  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/weights");
+  bad = form;
+  bad["gains"]["stiffness"] = 0.0;
+  e = primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
+  ASSERT_FALSE(e.has_value());
+  EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/gains/stiffness");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "engine/evaluation/request.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/primitives/library.hpp"
+#include "tests/support/grammar/grammar_from_text.hpp"
 
 namespace mpseq::testing {
 
@@ -27,8 +28,30 @@ RIGHT -> close place_right open (1.00)
 @terminal place_right keywords=field
 )";
 
-// Parses and builds a grammar in the text notation; throws (failing the test) when it is invalid.
-std::shared_ptr<const grammar::Grammar> make_grammar(std::string_view text);
+// Grammar (4) inside a loop: MOVES repeats MOVE while its inherited `left` allows; `done` counts the
+// moves made.
+inline constexpr std::string_view kPickAndPlaceLoopGrammar = R"(@name pick_and_place_loop
+@attribute START inherited int max_repetitions = 2
+@attribute MOVES inherited int left
+@attribute MOVES synthesized int done
+
+START -> MOVES (1.00)
+  MOVES.left = START.max_repetitions
+MOVES -> MOVE (0.50)
+  MOVES.done = 1
+MOVES -> MOVE MOVES (0.50)
+  MOVES2.left = MOVES1.left - 1
+  MOVES1.done = MOVES2.done + 1
+  cond(MOVES1.left > 1)
+MOVE -> pick_near TO (0.40) | pick_far TO (0.60)
+TO -> LEFT home (0.47) | RIGHT home (0.53)
+LEFT -> close place_left open (1.00)
+RIGHT -> close place_right open (1.00)
+@terminal pick_near keywords=stone
+@terminal pick_far keywords=stone
+@terminal place_left keywords=field
+@terminal place_right keywords=field
+)";
 
 std::shared_ptr<const primitives::Library> pick_and_place_library();
 

@@ -5,9 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/derivation/sampler.hpp"
 #include "engine/grammar/parser.hpp"
 #include "engine/grammar/validation.hpp"
-#include "fixtures.hpp"
+#include "grammar/fixtures.hpp"
 
 namespace mpseq::api {
 namespace {
@@ -189,6 +190,21 @@ TEST(GrammarJson, RightRecursionBeyondTheChartBudgetIsAQuickError) {
   auto r = grammar::parse(**g, w);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::limit_exceeded);
+}
+
+// A sampled derivation as JSON: the attribute values at each node that declares any.
+TEST(AttributeSampler, DerivationJsonShowsTheValuesAtEachNode) {
+  auto g = load_grammar(grammar::testing::read_example("anbncn/paper_eq3.txt"));
+  ASSERT_TRUE(g) << g.error().message;
+  auto s = derivation::sample(**g, 1, 4);
+  ASSERT_TRUE(s);
+  const auto j = derivation_to_json(**g, (*s)[0].tree);
+  EXPECT_FALSE(j.contains("attributes"));  // START has none declared
+  const auto& a = j["children"][0];
+  ASSERT_TRUE(a.contains("attributes")) << a.dump();
+  EXPECT_EQ(a["attributes"]["max_depth"], 3);
+  EXPECT_EQ(a["attributes"]["depth"], static_cast<int>((*s)[0].terminals.size() / 2));
+  EXPECT_FALSE(a["children"][0].contains("attributes"));  // a terminal
 }
 
 }  // namespace
