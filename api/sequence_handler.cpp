@@ -1,5 +1,7 @@
 #include "api/sequence_handler.hpp"
 
+#include <algorithm>
+
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_json.hpp"
@@ -19,12 +21,20 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
   return answer_sequence(*job, context, request_id, into);
 }
 
-SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
-                               JsonWriter* into) {
-  SequenceAnswer answer;
+namespace {
+
+// A checked job's request is not checked again.
+Expected<evaluation::Result> evaluate_job(const SequenceJob& job, const evaluation::Request& request,
+                                          const Context& context) {
   const evaluation::Control control{context.cancel, context.progress,
                                     job.library_recurs ? context.adaptations : nullptr};
-  auto result = evaluation::evaluate(*job.grammar, *job.library, job.request, control);
+  if (job.checked) return evaluation::evaluate_checked(*job.grammar, *job.library, request, control);
+  return evaluation::evaluate(*job.grammar, *job.library, request, control);
+}
+
+SequenceAnswer written(const Expected<evaluation::Result>& result, const SequenceJob& job,
+                       const Context& context, const std::string& request_id, JsonWriter* into) {
+  SequenceAnswer answer;
   if (!result) {
     answer.problem = problem(result.error(), request_id);
     return answer;
@@ -36,6 +46,30 @@ SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, c
   else
     answer.result = sequence_result_text(*result, job, context.text_cache);
   return answer;
+}
+
+}  // namespace
+
+SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
+                               JsonWriter* into) {
+  return written(evaluate_job(job, job.request, context), job, context, request_id, into);
+}
+
+std::optional<SequenceAnswer> try_answer_sequence(const SequenceJob& job, const Context& context,
+                                                  const std::string& request_id, const TrialLimits& limits,
+                                                  JsonWriter* into) {
+  const evaluation::Options& asked = job.request.options;
+  evaluation::Request trial = job.request;
+  trial.options.max_evaluations = std::min(asked.max_evaluations, limits.max_evaluations);
+  trial.options.deadline_ms = std::min(asked.deadline_ms, limits.max_ms);
+  auto result = evaluate_job(job, trial, context);
+  // Stopped by a bound of the trial's own, not the request's: the whole evaluation is still to run.
+  if (result && result->status == evaluation::Status::budget_exhausted &&
+      ((result->bound == evaluation::Bound::max_evaluations &&
+        trial.options.max_evaluations < asked.max_evaluations) ||
+       (result->bound == evaluation::Bound::deadline && trial.options.deadline_ms < asked.deadline_ms)))
+    return std::nullopt;
+  return written(result, job, context, request_id, into);
 }
 
 Response handle_sequence(const Request& request, const Context& context) {

@@ -3,6 +3,10 @@
 // docs/api.md § POST /v1/sequences out (without "id", which the transport adds with its Location).
 // Malformed requests are 422 problem+json with a JSON pointer per bad field; unsolvable ones are 200
 // results saying why.
+#include <cstdint>
+#include <optional>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "api/handler.hpp"
@@ -30,5 +34,17 @@ SequenceAnswer answer_sequence(const nlohmann::json& body, const Context& contex
 // The same for a job already read (or built in code and checked: api/sequence_json.hpp).
 SequenceAnswer answer_sequence(const SequenceJob& job, const Context& context, const std::string& request_id,
                                JsonWriter* into = nullptr);
+
+// A first attempt within small bounds, for a transport that answers short evaluations where the
+// request arrived and hands longer ones to its pool: the answer answer_sequence gives, byte for byte,
+// when the evaluation ends within `limits` (a result is the same whatever bounds it did not reach);
+// nothing, and nothing written `into`, when it would need more.
+struct TrialLimits {
+  std::uint64_t max_evaluations = 64;  // a tic-tac-toe move takes 11 to 17
+  double max_ms = 2.0;
+};
+std::optional<SequenceAnswer> try_answer_sequence(const SequenceJob& job, const Context& context,
+                                                  const std::string& request_id, const TrialLimits& limits,
+                                                  JsonWriter* into = nullptr);
 
 }  // namespace mpseq::api

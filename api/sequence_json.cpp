@@ -425,6 +425,7 @@ Expected<SequenceJob> checked_job(SequenceJob job) {
     return Error::invalid("the request does not fit grammar '" + job.grammar->name() + "' and library '" +
                               job.library->name + "'",
                           std::move(problems));
+  job.checked = true;
   return job;
 }
 

@@ -36,6 +36,9 @@ struct SequenceJob {
   // The library outlives the request (stored, or compiled in), so its adaptations can recur and are
   // worth keeping (Context::adaptations); an inline library's are not, and would only crowd the cache.
   bool library_recurs = false;
+  // Set by checked_job once the grammar, library and request are known to fit: the evaluation then
+  // does not check them again.
+  bool checked = false;
 };
 
 // Reads a request body (already parsed). Problems carry JSON pointers into it ("/targets/stone/0/point/x").

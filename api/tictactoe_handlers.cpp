@@ -157,6 +157,39 @@ Expected<Resources> resources(const Context& ctx) {
   return compiled_in;
 }
 
+// A point of the layout as point_from_json reads the same members ({"x", "y", "z"} and, for home,
+// "gripper") against the library's dimensions: the given ones in the library's order, a problem
+// at each name the library lacks (in name order, as a JSON object lists them).
+void layout_point(std::vector<std::pair<std::string_view, double>> members,
+                  const std::vector<std::string>& dims, const std::string& where, primitives::Point& out,
+                  std::vector<Problem>& problems) {
+  std::sort(members.begin(), members.end());
+  std::vector<std::pair<int, double>> given;
+  bool unknown = false;
+  for (const auto& [name, value] : members) {
+    const auto at = std::find(dims.rbegin(), dims.rend(), name);  // the last of a repeated name
+    if (at == dims.rend()) {
+      problems.push_back(
+          {pointer_append(where, std::string(name)), "unknown dimension \"" + std::string(name) + "\""});
+      unknown = true;
+      continue;
+    }
+    given.emplace_back(static_cast<int>(dims.rend() - at) - 1, value);
+  }
+  if (unknown) return;
+  std::sort(given.begin(), given.end());
+  out.dims.clear();
+  out.values.resize(static_cast<Eigen::Index>(given.size()));
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    out.dims.push_back(given[i].first);
+    out.values[static_cast<Eigen::Index>(i)] = given[i].second;
+  }
+}
+
+std::vector<std::pair<std::string_view, double>> members(const ttt::Location& l) {
+  return {{"x", l.x}, {"y", l.y}, {"z", l.z}};
+}
+
 // The sequence request of a move, as POST /v1/sequences would read it from {"grammar": "tictactoe",
 // "library": "tictactoe", "transition": home, "targets": {"field": [field], "stone": [stone]},
 // "mode": "sample", "n": 1, "seed": seed, "options": options, "include": include} (targets in that order, a
@@ -169,22 +202,13 @@ Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, c
   job.library_recurs = true;  // stored, or the compiled-in example: both live as long as the server
   const auto& dims = job.library->dims;
   std::vector<Problem> problems;
-  const auto point = [&](json p, const std::string& where, primitives::Point& out) {
-    auto read = point_from_json(p, dims, where);
-    if (read) {
-      out = std::move(read).value();
-    } else {
-      for (const auto& problem : read.error().problems) problems.push_back(problem);
-      if (read.error().problems.empty()) problems.push_back({where, read.error().message});
-    }
-  };
   evaluation::Request& r = job.request;
-  json home = point_json(layout.home.at);
-  home["gripper"] = layout.home.gripper;
-  point(std::move(home), "/transition", r.transition);
+  auto home = members(layout.home.at);
+  home.emplace_back("gripper", layout.home.gripper);
+  layout_point(std::move(home), dims, "/transition", r.transition, problems);
   evaluation::Target field_target{{}, field.label}, stone_target{{}, stone.label};
-  point(point_json(field.at), "/targets/field/0/point", field_target.point);
-  point(point_json(stone.at), "/targets/stone/0/point", stone_target.point);
+  layout_point(members(field.at), dims, "/targets/field/0/point", field_target.point, problems);
+  layout_point(members(stone.at), dims, "/targets/stone/0/point", stone_target.point, problems);
   r.targets.push_back({"field", {std::move(field_target)}});
   r.targets.push_back({"stone", {std::move(stone_target)}});
   r.mode = evaluation::Mode::sample;
@@ -197,66 +221,106 @@ Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, c
   return checked_job(std::move(job));
 }
 
+// The move's answer: its members in name order, as a json object has them, the sequence written in
+// its place by the sequence writer (no copy of its text). Nothing when `limits` are given and the
+// sequence needs more.
+std::optional<Response> move_answer(const TicTacToeMove& move, const Context& ctx,
+                                    const std::string& request_id, const TrialLimits* limits) {
+  JsonWriter out(512);
+  out.begin_object();
+  out.key("board");
+  out.value(move.board);
+  out.key("field");
+  out.value(move.field);
+  out.key("outcome");
+  out.value(move.outcome);
+  out.key("sequence");
+  std::optional<SequenceAnswer> sequence;
+  if (limits)
+    sequence = try_answer_sequence(move.job, ctx, request_id, *limits, &out);
+  else
+    sequence = answer_sequence(move.job, ctx, request_id, &out);
+  if (!sequence) return std::nullopt;
+  if (!sequence->ok) return std::move(sequence->problem);
+  out.key("stone");
+  out.value(move.stone);
+  out.key("stones");
+  out.begin_array();
+  for (const auto& s : move.stones_left) out.value(s);
+  out.end_array();
+  out.end_object();
+  auto response = json_response(200, out.take());
+  response.outcome = std::move(sequence->outcome);
+  return response;
+}
+
 }  // namespace
 
 Response handle_tictactoe_layout(const Request& /*request*/) {
   return json_response(200, layout_json(ttt::standard_layout()).dump());
 }
 
-Response handle_tictactoe_move(const Request& request, const Context& ctx) {
+TicTacToeMoveReading read_tictactoe_move(const nlohmann::json& body, const Context& ctx,
+                                         const std::string& request_id) {
+  TicTacToeMoveReading reading;
   const ttt::Layout layout = ttt::standard_layout();
-  auto body = parse_json_body(request.body);
-  if (!body) return problem(body.error(), request.request_id);
-  auto move_request = read_move(*body, layout);
+  auto move_request = read_move(body, layout);
   if (!move_request) {
     const auto& e = move_request.error();
-    return invalid(e.problems.empty() ? e.message : e.problems.front().message,
-                   e.problems.empty() ? "" : e.problems.front().where, request.request_id);
+    reading.problem = invalid(e.problems.empty() ? e.message : e.problems.front().message,
+                              e.problems.empty() ? "" : e.problems.front().where, request_id);
+    return reading;
   }
   const MoveRequest& m = *move_request;
   // A finished game is a conflict with the game's state; a malformed or impossible board is invalid.
   if (auto turn = ttt::check_robot_turn(m.board); !turn) {
     const bool over = turn.error().message.find("game is over") != std::string::npos;
-    return problem(over ? 409 : 422, over ? "Conflict" : "Unprocessable Content", reason(turn.error()),
-                   turn.error().problems, request.request_id);
+    reading.problem = problem(over ? 409 : 422, over ? "Conflict" : "Unprocessable Content",
+                              reason(turn.error()), turn.error().problems, request_id);
+    return reading;
   }
   auto chosen = ttt::choose_robot_move(m.board, m.stones, m.seed);
   if (!chosen) {
     const auto& e = chosen.error();
-    return problem(409, "Conflict", reason(e), e.problems, request.request_id);
+    reading.problem = problem(409, "Conflict", reason(e), e.problems, request_id);
+    return reading;
   }
   auto named = resources(ctx);
-  if (!named) return problem(503, "Service Unavailable", named.error().message, {}, request.request_id);
-
+  if (!named) {
+    reading.problem = problem(503, "Service Unavailable", named.error().message, {}, request_id);
+    return reading;
+  }
   const ttt::Stone& stone = *layout.stone(chosen->stone);
   const ttt::LabelledLocation& field = layout.fields[chosen->field];
   auto job = move_job(*named, layout, stone, field, m);
-  if (!job) return problem(job.error(), request.request_id);
-
-  // Members in name order, as a json object has them; the sequence is written in its place by the
-  // sequence writer (no copy of its text).
-  JsonWriter out(512);
-  out.begin_object();
-  out.key("board");
-  out.value(chosen->after.str());
-  out.key("field");
-  out.value(chosen->field);
-  out.key("outcome");
-  out.value(ttt::to_string(chosen->after.outcome()));
-  out.key("sequence");
-  auto sequence = answer_sequence(*job, ctx, request.request_id, &out);
-  if (!sequence.ok) return sequence.problem;
-  out.key("stone");
-  out.value(chosen->stone);
-  out.key("stones");
-  out.begin_array();
+  if (!job) {
+    reading.problem = problem(job.error(), request_id);
+    return reading;
+  }
+  TicTacToeMove move{
+      chosen->after.str(),   chosen->field, ttt::to_string(chosen->after.outcome()), chosen->stone, {},
+      std::move(job).value()};
   for (const auto& s : m.stones)
-    if (s != chosen->stone) out.value(s);
-  out.end_array();
-  out.end_object();
-  auto response = json_response(200, out.take());
-  response.outcome = std::move(sequence.outcome);
-  return response;
+    if (s != chosen->stone) move.stones_left.push_back(s);
+  reading.move = std::move(move);
+  return reading;
+}
+
+Response answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx, const std::string& request_id) {
+  return *move_answer(move, ctx, request_id, nullptr);
+}
+
+std::optional<Response> try_answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx,
+                                                  const std::string& request_id, const TrialLimits& limits) {
+  return move_answer(move, ctx, request_id, &limits);
+}
+
+Response handle_tictactoe_move(const Request& request, const Context& ctx) {
+  auto body = parse_json_body(request.body);
+  if (!body) return problem(body.error(), request.request_id);
+  auto reading = read_tictactoe_move(*body, ctx, request.request_id);
+  if (!reading.move) return std::move(reading.problem);
+  return answer_tictactoe_move(*reading.move, ctx, request.request_id);
 }
 
 }  // namespace mpseq::api

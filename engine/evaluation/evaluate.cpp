@@ -179,7 +179,11 @@ Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Lib
     return Error::invalid(
         "the request does not fit grammar '" + grammar.name() + "' and library '" + library.name + "'",
         std::move(problems));
+  return evaluate_checked(grammar, library, request, control);
+}
 
+Result evaluate_checked(const grammar::Grammar& grammar, const primitives::Library& library,
+                        const Request& request, const Control& control) {
   Budget budget(request.options, control);
   SequenceModel model{
       grammar, request, {request.options.k_sigma, request.options.metric}, {}, control.adaptations};

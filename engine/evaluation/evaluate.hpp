@@ -22,4 +22,9 @@ std::vector<Problem> check_request(const grammar::Grammar& grammar, const primit
 Expected<Result> evaluate(const grammar::Grammar& grammar, const primitives::Library& library,
                           const Request& request, const Control& control = {});
 
+// The same for a request already found to fit (check_compatibility and check_request answered
+// nothing, as api/ establishes for every request it builds), so the checks do not run twice.
+Result evaluate_checked(const grammar::Grammar& grammar, const primitives::Library& library,
+                        const Request& request, const Control& control = {});
+
 }  // namespace mpseq::evaluation

@@ -29,6 +29,10 @@ using nlohmann::json;
 
 const std::vector<std::string> kJson = {"application/json"};
 
+// What a connection thread may spend on an evaluation before it goes to the pool instead (and is
+// run there from the start): a cached tic-tac-toe move takes 11 to 17 evaluations and ~20 µs.
+constexpr api::TrialLimits kConnectionThreadTrial{64, 2.0};
+
 HttpResponse unavailable(const std::string& detail, const std::string& request_id, int retry_after = 1) {
   auto r = api::problem(503, "Service Unavailable", detail, {}, request_id);
   r.headers.emplace_back("Retry-After", std::to_string(retry_after));
@@ -299,13 +303,7 @@ void Service::add_routes() {
     return api::handle_tictactoe_layout(request);
   }));
   r.add(Route{"POST", "/v1/tictactoe/move",
-              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
-                const auto rid = m.request_id;
-                auto request = to_api(req, m, rid);
-                return evaluate(req, "tictactoe", rid, [request](const api::Context& context) {
-                  return api::handle_tictactoe_move(request, context);
-                });
-              },
+              [this](const HttpRequest& req, const RouteMatch& m) { return post_move(req, m, m.request_id); },
               kJson, "tictactoe_move_request.json"});
 }
 
@@ -370,6 +368,32 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
   }
   metrics_.observe_evaluation(kind, outcome_of(response), seconds);
   return response;
+}
+
+HttpResponse Service::post_move(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
+  auto parsed = parsed_body(req, m);
+  if (!parsed) return api::problem(parsed.error(), rid);
+  const auto start = Clock::now();
+  api::Context context{attached_store(), &cancel_all_, nullptr, text_cache_.get(), adaptations_.get()};
+  auto reading = api::read_tictactoe_move(**parsed, context, rid);
+  const auto observe = [&](const HttpResponse& answer) {
+    metrics_.observe_evaluation("tictactoe", outcome_of(answer),
+                                std::chrono::duration<double>(Clock::now() - start).count());
+  };
+  if (!reading.move) {
+    observe(reading.problem);
+    return std::move(reading.problem);
+  }
+  // A move whose evaluation is short (the adaptations it needs cached, a few evaluations) is
+  // answered here: the hand-off to the pool and back would cost more than the evaluation.
+  if (auto answer = api::try_answer_tictactoe_move(*reading.move, context, rid, kConnectionThreadTrial)) {
+    observe(*answer);
+    return std::move(*answer);
+  }
+  auto move = std::make_shared<const api::TicTacToeMove>(std::move(*reading.move));
+  return evaluate(req, "tictactoe", rid, [move, rid](const api::Context& pool_context) {
+    return api::answer_tictactoe_move(*move, pool_context, rid);
+  });
 }
 
 HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {

@@ -81,6 +81,8 @@ class Service {
 
   HttpResponse post_sequence(const HttpRequest& request, const RouteMatch& match,
                              const std::string& request_id);
+  // A short move is answered on the connection thread, a longer one on the pool (as evaluate).
+  HttpResponse post_move(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
   // Runs the plan's work on the pool as the asynchronous `job`; the text its result makes of the
   // response (and whether it was cancelled) is stored under its key for GET to find: in the shared
   // store's job queue for a shared job, else in the store. False (job forgotten) when the queue is full.
