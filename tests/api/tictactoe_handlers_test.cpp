@@ -283,5 +283,42 @@ TEST(TicTacToeHandlers, FinishedImpossibleAndMalformedBoardsAre4xxWithTheReason)
   EXPECT_EQ(r.status / 100, 4) << r.body;
 }
 
+// A transport may first try a move within small limits where the request arrived (the HTTP service
+// does, on its connection thread): within them the answer is the whole move's, byte for byte; past
+// them there is none, and the move is answered whole elsewhere.
+TEST(TicTacToeHandlers, AMoveTriedWithinLimitsAnswersAsTheWholeMoveOrNotAtAll) {
+  ExampleCatalog catalog;
+  api::Context ctx;
+  ctx.catalog = &catalog;
+  const auto read = [&](const json& body) {
+    auto reading = api::read_tictactoe_move(body, ctx, "r");
+    EXPECT_TRUE(reading.move) << reading.problem.body;
+    return reading;
+  };
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const json body = {{"board", "X........"}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
+    const auto reading = read(body);
+    ASSERT_TRUE(reading.move);
+    const auto whole = api::answer_tictactoe_move(*reading.move, ctx, "r");
+    EXPECT_EQ(whole.body, move(body, ctx).body) << "seed " << seed;
+    const auto tried = api::try_answer_tictactoe_move(*reading.move, ctx, "r", {1000, 1e9});
+    ASSERT_TRUE(tried) << "a move takes far fewer than 1000 evaluations";
+    EXPECT_EQ(tried->body, whole.body) << "seed " << seed;
+    EXPECT_EQ(tried->outcome, "solved");
+    EXPECT_FALSE(api::try_answer_tictactoe_move(*reading.move, ctx, "r", {1, 1e9}))
+        << "a move takes more than one evaluation";
+  }
+  // A bound the request sets itself is its answer wherever the move runs.
+  const json bounded = {{"board", "X........"},
+                        {"seed", 1u},
+                        {"options", {{"report_elapsed", false}, {"max_evaluations", 3}}}};
+  const auto reading = read(bounded);
+  ASSERT_TRUE(reading.move);
+  const auto tried = api::try_answer_tictactoe_move(*reading.move, ctx, "r", {64, 1e9});
+  ASSERT_TRUE(tried);
+  EXPECT_EQ(tried->body, api::answer_tictactoe_move(*reading.move, ctx, "r").body);
+  EXPECT_EQ(json::parse(tried->body)["sequence"]["status"], "budget_exhausted") << tried->body;
+}
+
 }  // namespace
 }  // namespace mpseq::tasks::tictactoe
