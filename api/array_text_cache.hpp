@@ -2,8 +2,8 @@
 // The JSON text of arrays of doubles, kept by their exact bits and shared by the requests a server
 // answers. A tic-tac-toe scene has finitely many targets, so the robot's adapted primitives, and
 // the trajectories they are sampled at, recur from move to move: in a load run 93 % of the
-// trajectory arrays written were ones written before (840 distinct of 12 000 in 300 moves), and
-// writing their ~2 000 numbers was a fifth of the server's time per move. The text is a pure
+// trajectory arrays written are ones written before (840 distinct of 12 000 in 300 moves), and
+// writing their ~2 000 numbers afresh is a fifth of the server's time per move. The text is a pure
 // function of the bits, so an answer built from the cache is byte for byte the one written afresh;
 // continuous scenes, where arrays never recur, pay a hash and a bounded insertion per array.
 //

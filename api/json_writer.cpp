@@ -20,7 +20,7 @@ namespace mpseq::api {
 // longer than scientific: always for 0 <= E < n - 1; for E < 0 when E >= -4 (E >= -3 if n = 1);
 // fmt takes fixed for E in [-4, 16). So a non-integral value differs only at n = 1, E = -4, and an
 // integral one gets this writer's own rule: ".0" after the fixed text, or scientific when that is
-// strictly shorter (as before: to_chars's fixed text and ".0", or its scientific text).
+// strictly shorter (the same text as to_chars's fixed text and ".0", or its scientific text).
 // tests/api/json_number_test.cpp compares the result with that std::to_chars code.
 //
 // Non-integral values (every trajectory sample) and integral ones below 10^15 skip fmt's layout
@@ -261,7 +261,7 @@ void append_json_number(std::string& out, double d) {
 
 void append_json_numbers(std::string& out, const double* values, std::size_t n) {
   // One resize for the whole array, the text written in place, then cut to its length: no
-  // per-number append (its capacity check and copy were a sixth of a number's cost).
+  // per-number append (its capacity check and copy would be a sixth of a number's cost).
   const std::size_t start = out.size();
   out.resize(start + 2 + n * (kJsonNumberRoom + 1));
   char* const begin = out.data() + start;

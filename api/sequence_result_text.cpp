@@ -422,7 +422,7 @@ class ResultWriter {
 
   // Depth first with an explicit stack: trees are as deep as the derivation (10 000+ levels).
   // Children come after their parent (pre-order); an index that does not is written as null, which
-  // is what the tree builder of earlier versions left there, and keeps a malformed tree finite.
+  // is what a nlohmann::json tree builder leaves there, and keeps a malformed tree finite.
   void tree(const evaluation::Sequence& seq) {
     if (seq.tree.empty()) {
       w_.null();

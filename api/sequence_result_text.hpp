@@ -1,6 +1,6 @@
 #pragma once
 // A sequencing result as JSON text (docs/api.md § POST /v1/sequences), written directly from the engine's
-// types. It is the value the nlohmann::json tree of earlier versions held, with its member order
+// types. It is the value a nlohmann::json tree of the result holds, with its member order
 // (nlohmann's std::map: sorted by name), so the text of a given result is stable; only the digits
 // of doubles may differ from dump()'s (see append_json_number), never their values.
 #include <string>

@@ -2,7 +2,7 @@
 // glibc's malloc keeps 7 freed chunks per size in each thread's cache by default; beyond that a
 // free takes the arena's lock. An evaluation frees hundreds of same-sized Eigen temporaries, and the
 // connection threads free what the pool threads allocated, so under load the arenas' locks and
-// their consolidation were a tenth of a move's server time. 200 per size cut a move's server CPU by
+// their consolidation are a tenth of a move's server time. 200 per size cut a move's server CPU by
 // 5–25 % at 32 connections (bench/RESULTS.md), for half a MiB more resident memory. The count is a
 // tunable glibc reads only at start (GLIBC_TUNABLES; there is no mallopt for it), so `serve`
 // re-executes itself once with it set, unless the operator set a tcache count of their own.

@@ -9,7 +9,7 @@ std::vector<Problem> check_compatibility(const grammar::Grammar& grammar,
                                          const primitives::Library& library) {
   std::vector<Problem> problems;
   // A terminal without attributes is placed at the first rule using it: one pass over the rules,
-  // made when the first such terminal is missing (a search of the rules per terminal was quadratic).
+  // made when the first such terminal is missing (a search of the rules per terminal is quadratic).
   std::unordered_map<std::string_view, const std::string*> first_use;
   bool indexed = false;
   for (grammar::SymbolId t : grammar.terminals()) {

@@ -189,7 +189,7 @@ Result evaluate_checked(const grammar::Grammar& grammar, const primitives::Libra
       grammar, request, {request.options.k_sigma, request.options.metric}, {}, control.adaptations};
   model.terminals.resize(grammar.symbol_count());
   // Each keyword's target list by key (the last of a key, as check_request allows only one), not
-  // by a search of the lists per keyword: terminals x keywords x keys was up to 10^9 comparisons.
+  // by a search of the lists per keyword: terminals x keywords x keys would be up to 10^9 comparisons.
   std::unordered_map<std::string_view, int> key_of;
   for (std::size_t i = 0; i < request.targets.size(); ++i)
     key_of.insert_or_assign(request.targets[i].key, static_cast<int>(i));

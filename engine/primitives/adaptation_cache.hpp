@@ -2,7 +2,7 @@
 // Adaptations kept between evaluations. Reach, conditioning and trajectories are pure functions of
 // a primitive and the bits of what they are asked, and a robot in a fixed scene asks the same ones
 // request after request: every tic-tac-toe move conditions the same few library primitives on the
-// same 9 fields and 5 stones, and those three were half of a move's instructions. A cached answer
+// same 9 fields and 5 stones, and those three are half of an uncached move's instructions. A cached answer
 // is the very value computed the first time, so an evaluation with the cache gives the bits it
 // gives without; a scene whose points never recur pays a hash and a bounded insertion per step.
 //

@@ -32,7 +32,7 @@ int emit(const api::Response& response) {
     std::cout << response.body << '\n';
     return 0;
   }
-  // One write for all the lines: std::cerr is unbuffered, every << was a write of its own, and a
+  // One write for all the lines: std::cerr is unbuffered, every << is a write of its own, and a
   // grammar can have 65 000 problems.
   std::string text;
   try {

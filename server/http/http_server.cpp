@@ -17,10 +17,9 @@
 //   client's delayed ACK, ~40 ms a request (measured: 300-1 000 req/s vs ~40 000 with it on).
 // - 64 connection threads (--http-threads): 0.11.4 runs one blocking thread per connection and
 //   queues further keep-alive connections without bound; with 8 threads and 32 connections p99
-//   was 650 ms, with 64 it was 1-50 ms. These threads only do I/O and JSON; CPU-heavy work goes to
-//   the evaluation pool (--threads, default the core count; --queue, default the larger of 4 x threads and half the
-//   connection threads, then 503), so 64
-//   costs stack address space, not CPU.
+//   is 650 ms, with 64 it is 1-50 ms. These threads only do I/O and JSON; CPU-heavy work goes to
+//   the evaluation pool (--threads, default the core count; --queue, default the larger of 4 x threads and
+//   half the connection threads, then 503), so 64 costs stack address space, not CPU.
 // - keep-alive 5 s idle and 1000 requests per connection: an idle client holds a thread at most
 //   5 s, and no connection keeps one forever; 1000 keeps the handshake cost negligible.
 // - read and write timeouts 5 s: per socket operation. A client that sends nothing (or does not
@@ -74,7 +73,7 @@ void apply(HttpResponse&& from, httplib::Response& to) {
 // response is written by a content provider that then reports failure: the client gets the whole
 // response, and the server closes the socket instead of reading on. Before it closes, the body the
 // client is still sending is read and dropped (a lingering close, bounded): closing on unread bytes
-// resets the connection, and a client uploading a large body lost the 411 or 413 about 3 times in 10.
+// resets the connection, and a client uploading a large body would lose the 411 or 413 about 3 times in 10.
 constexpr int kLingerMs = 2000;
 constexpr std::size_t kLingerBytes = 16u << 20;
 
@@ -113,8 +112,8 @@ const char* reason(int status) {
 }
 
 // Debian's httplib 0.11.4 is a compiled library that listens with a backlog of 5: 32 clients
-// connecting at once overflowed the accept queue and the dropped SYNs came back after the kernel's
-// 1 s retransmission timeout (p99 near 900 ms under wrk while p50 was 30 ms). The kernel caps this
+// connecting at once overflow that accept queue and the dropped SYNs come back after the kernel's
+// 1 s retransmission timeout (p99 near 900 ms under wrk against a p50 of 30 ms). The kernel caps this
 // at net.core.somaxconn.
 constexpr int kListenBacklog = 1024;
 

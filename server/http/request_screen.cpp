@@ -32,8 +32,8 @@ std::size_t declared_length(const HttpRequest& head) {
 
 // No route needs more (names are at most 128 bytes, ids 64). httplib 0.11.4 routes with
 // std::regex_match(".*"), whose libstdc++ executor recurses once per character, ~0.7 KiB of stack a
-// byte: an 8 KiB path (its URI limit) touched ~5 MiB of a connection thread's stack, and those pages
-// stay resident, so 64 threads held hundreds of MiB. The screen runs before routing.
+// byte: an 8 KiB path (its URI limit) touches ~5 MiB of a connection thread's stack, and those pages
+// stay resident, so 64 threads would hold hundreds of MiB. The screen runs before routing.
 constexpr std::size_t kMaxPathBytes = 1024;
 
 std::optional<Rejection> screen_head(const HttpRequest& head, std::size_t max_body_bytes) {

@@ -39,8 +39,8 @@ struct RouteMatch {
   std::map<std::string, std::string> params;
   std::string request_id;  // set by the service before the handler runs
   // For a route with a schema: the body as parsed and validated, so that its handler need not
-  // parse it again (a 929 KB inline sequence request was parsed three times). The handler, its only
-  // user, may take it.
+  // parse it again (a 929 KB inline sequence request would otherwise be parsed three times). The
+  // handler, its only user, may take it.
   std::shared_ptr<nlohmann::json> body;
 };
 

@@ -183,7 +183,7 @@ TEST(LinearTimeReaders, NltkAlongOneLine) {
 // ---- Validation's fixed points.
 
 // A0 -> A1, ..., A{n-1} -> a: A{i} is productive only once A{i+1} is; a pass over every
-// nonterminal per step was quadratic.
+// nonterminal per step would be quadratic.
 grammar::GrammarSpec chain(std::size_t n) {
   std::string s;
   for (std::size_t i = 0; i + 1 < n; ++i)

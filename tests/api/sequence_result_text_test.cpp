@@ -1,5 +1,5 @@
-// api::sequence_result_text against the nlohmann::json tree the results were built as before it
-// (the reference below is that code, unchanged but for its name): the same value on real evaluation
+// api::sequence_result_text against an independent writer, a nlohmann::json tree of the result built
+// member by member (the reference below): the same value on real evaluation
 // results and on hand-made edge cases, doubles bit for bit, members in the same (sorted) order, and
 // no recursion on a 100 000-level parse tree. Also JsonWriter's numbers and strings on their own.
 #include <gtest/gtest.h>
@@ -33,7 +33,7 @@ namespace {
 
 using nlohmann::json;
 
-// ---- The reference: results as a nlohmann::json tree (api/sequence_json.cpp before the writer).
+// ---- The reference: results as a nlohmann::json tree, built apart from the writer it checks.
 json partial_point_to_json(const primitives::Point& p, const std::vector<std::string>& dims) {
   json out = json::object();
   for (std::size_t i = 0; i < p.dims.size(); ++i) {
@@ -315,7 +315,7 @@ Evaluated evaluate_body(const json& body) {
   return {std::move(job).value(), std::move(result).value()};
 }
 
-// What clients received before: the reference tree as text (NaN and inf as null, invalid UTF-8
+// What a client reads from the reference tree's text (NaN and inf as null, invalid UTF-8
 // replaced), read back. grisu2's text reads back as the tree's doubles, bit for bit.
 json received_before(const Evaluated& e) { return json::parse(json_text(reference_result(e.result, e.job))); }
 

@@ -198,9 +198,9 @@ void expect_consistent_tree(const Grammar& g, const Sample& s) {
   EXPECT_EQ(leaves, s.terminals);
 }
 
-// Regression (fuzz_grammar_notation, heap-use-after-free): B is expanded, its child's condition
-// fails, and backtracking goes back into A, before B. B's node is kept but must be expanded
-// afresh, not appended to.
+// A case fuzz_grammar_notation reaches (a heap-use-after-free when mishandled): B is expanded, its
+// child's condition fails, and backtracking goes back into A, before B. B's node is kept but must
+// be expanded afresh, not appended to.
 TEST(AttributeSampler, BacktrackingIntoALeftSiblingExpandsTheRightOneAfresh) {
   const Grammar g = build(
       "@attribute A synthesized int n\n@attribute B inherited int n\n@attribute C inherited int n\n"

@@ -518,7 +518,7 @@ TEST_F(ServeTest, MethodsAndUnknownRoutes) {
 
 // A store that cannot be opened (its directory would be under a regular file) ends the start with
 // exit status 1 and the cause, promptly: it fails after the port is bound, where a stop() that
-// httplib's not-yet-running accept loop ignored used to leave the process hanging.
+// httplib's not-yet-running accept loop ignores would leave the process hanging.
 TEST(ServeStartTest, AnUnusableDataDirectoryEndsTheStartWithItsCause) {
   const std::string dir = make_temp_dir("mpseq-e2e-baddir");
   std::ofstream(dir + "/file") << "not a directory";
@@ -534,8 +534,8 @@ TEST(ServeStartTest, AnUnusableDataDirectoryEndsTheStartWithItsCause) {
 }
 
 // A burst of clients connecting at once must not overflow the accept queue (httplib's own backlog
-// is 5: the SYNs beyond it were dropped and retried by the kernel a second later, which was the p99
-// of the wrk runs). With the server stopped nothing is accepted, so exactly the backlog's worth of
+// is 5: the SYNs beyond it are dropped and retried by the kernel a second later, the p99 of wrk
+// runs against it). With the server stopped nothing is accepted, so exactly the backlog's worth of
 // connections completes; 64 must.
 TEST(ServeBacklogTest, ABurstOfConnectionsWaitsInTheAcceptQueue) {
   const std::string dir = make_temp_dir("mpseq-e2e-backlog");

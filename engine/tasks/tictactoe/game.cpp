@@ -156,8 +156,8 @@ Board board_at(int index) {
   return b;
 }
 
-// The score of every board with a legal stone count, solved once per process (a request used to
-// solve its own subtree: 17 % of a move's server time). Scores fit in a signed char (|s| <= 10).
+// The score of every board with a legal stone count, solved once per process (a request solving
+// its own subtree spends 17 % of a move's server time on it). Scores fit in a signed char (|s| <= 10).
 const std::vector<signed char>& score_table() {
   static const std::vector<signed char> table = [] {
     Solver solver;
