@@ -133,10 +133,10 @@ Response handle_parse(const grammar::Grammar& grammar, const Request& request) {
     problems.push_back({"/sequence", "must be an array of terminal names"});
   } else {
     const json& seq = (*body)["sequence"];
-    if (seq.size() > grammar::kMaxSequenceLength) {
+    if (seq.size() > grammar::limits::kMaxSequenceLength) {
       return problem(Error{ErrorCode::limit_exceeded,
                            "the sequence has " + std::to_string(seq.size()) + " symbols; the limit is " +
-                               std::to_string(grammar::kMaxSequenceLength),
+                               std::to_string(grammar::limits::kMaxSequenceLength),
                            {Problem{"/sequence", "too long"}}},
                      request.request_id);
     }
@@ -179,9 +179,9 @@ Response handle_sample(const grammar::Grammar& grammar, const Request& request) 
   std::vector<Problem> problems;
   reject_unknown(*body, {"n", "seed", "max_depth"}, problems);
   std::uint64_t n = 1, seed = 0, max_depth = derivation::SampleOptions{}.max_depth;
-  read_count(*body, "n", 1, derivation::kMaxSamples, n, problems);
+  read_count(*body, "n", 1, derivation::limits::kMaxSamples, n, problems);
   read_count(*body, "seed", 0, UINT64_MAX, seed, problems);
-  read_count(*body, "max_depth", 1, derivation::kMaxSampleDepth, max_depth, problems);
+  read_count(*body, "max_depth", 1, derivation::limits::kMaxSampleDepth, max_depth, problems);
   if (!problems.empty()) return unprocessable("invalid sample request", problems, &request);
   derivation::SampleOptions options;
   options.max_depth = max_depth;

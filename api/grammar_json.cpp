@@ -15,10 +15,6 @@ namespace mpseq::api {
 namespace {
 
 using nlohmann::json;
-namespace limits = grammar::limits;
-
-constexpr std::size_t kMaxStatements = 256;      // as the text notation
-constexpr std::size_t kMaxDeclarations = 65536;
 
 json value_to_json(const grammar::Value& v) {
   switch (v.type) {
@@ -66,7 +62,8 @@ class SpecReader {
 
  private:
   void add(std::string where, std::string message) {
-    if (problems_.size() < limits::kMaxProblems) problems_.push_back({std::move(where), std::move(message)});
+    if (problems_.size() < grammar::limits::kMaxProblems)
+      problems_.push_back({std::move(where), std::move(message)});
   }
   void limit(std::string where, std::string message) {
     code_ = ErrorCode::limit_exceeded;
@@ -94,8 +91,8 @@ class SpecReader {
 
   void read_rules(const json& j) {
     if (!j.is_array()) return add("/rules", "must be an array of rules");
-    if (j.size() > limits::kMaxRules)
-      return limit("/rules", "more than " + std::to_string(limits::kMaxRules) + " rules");
+    if (j.size() > grammar::limits::kMaxRules)
+      return limit("/rules", "more than " + std::to_string(grammar::limits::kMaxRules) + " rules");
     std::set<std::string> symbols;
     for (std::size_t i = 0; i < j.size(); ++i) {
       const std::string at = pointer_append("/rules", i);
@@ -122,8 +119,9 @@ class SpecReader {
         add(pointer_append(at, "rhs"), "must be an array of symbols");
       } else if (r["rhs"].empty()) {
         add(pointer_append(at, "rhs"), "is empty; every rule needs at least one symbol");
-      } else if (r["rhs"].size() > limits::kMaxRhsLength) {
-        limit(pointer_append(at, "rhs"), "more than " + std::to_string(limits::kMaxRhsLength) + " symbols");
+      } else if (r["rhs"].size() > grammar::limits::kMaxRhsLength) {
+        limit(pointer_append(at, "rhs"),
+              "more than " + std::to_string(grammar::limits::kMaxRhsLength) + " symbols");
       } else {
         const json& rhs = r["rhs"];
         for (std::size_t k = 0; k < rhs.size(); ++k) {
@@ -141,8 +139,8 @@ class SpecReader {
       }
       if (r.contains("assign")) read_assignments(r["assign"], pointer_append(at, "assign"), rule);
       if (r.contains("conditions")) read_conditions(r["conditions"], pointer_append(at, "conditions"), rule);
-      if (symbols.size() > limits::kMaxSymbols) {
-        limit("/rules", "more than " + std::to_string(limits::kMaxSymbols) + " distinct symbols");
+      if (symbols.size() > grammar::limits::kMaxSymbols) {
+        limit("/rules", "more than " + std::to_string(grammar::limits::kMaxSymbols) + " distinct symbols");
         return;
       }
       spec_.rules.push_back(std::move(rule));
@@ -156,8 +154,8 @@ class SpecReader {
       return false;
     }
     const auto& s = j.get_ref<const std::string&>();
-    if (s.size() > grammar::kMaxExpressionBytes) {
-      limit(where, "longer than " + std::to_string(grammar::kMaxExpressionBytes) + " bytes");
+    if (s.size() > grammar::limits::kMaxExpressionBytes) {
+      limit(where, "longer than " + std::to_string(grammar::limits::kMaxExpressionBytes) + " bytes");
       return false;
     }
     if (s.empty() || s.front() == ' ' || s.back() == ' ' || s.find_first_of("\t\n\r#") != std::string::npos) {
@@ -170,7 +168,8 @@ class SpecReader {
 
   void read_assignments(const json& j, const std::string& at, grammar::RuleSpec& rule) {
     if (!j.is_array()) return add(at, "must be an array of {\"target\", \"value\"}");
-    if (j.size() > kMaxStatements) return limit(at, "more than " + std::to_string(kMaxStatements) + " assignments");
+    if (j.size() > grammar::limits::kMaxStatements)
+      return limit(at, "more than " + std::to_string(grammar::limits::kMaxStatements) + " assignments");
     for (std::size_t k = 0; k < j.size(); ++k) {
       const std::string where = pointer_append(at, k);
       const json& a = j[k];
@@ -190,7 +189,7 @@ class SpecReader {
         add(out.where, "is required");
         ok = false;
       } else if (!a["target"].is_string() || a["target"].get_ref<const std::string&>().empty() ||
-                 a["target"].get_ref<const std::string&>().size() > 2 * limits::kMaxNameBytes) {
+                 a["target"].get_ref<const std::string&>().size() > grammar::limits::kMaxReferenceBytes) {
         add(out.where, "must be a reference such as \"A2.max_depth\"");
         ok = false;
       } else {
@@ -214,7 +213,8 @@ class SpecReader {
 
   void read_conditions(const json& j, const std::string& at, grammar::RuleSpec& rule) {
     if (!j.is_array()) return add(at, "must be an array of expressions");
-    if (j.size() > kMaxStatements) return limit(at, "more than " + std::to_string(kMaxStatements) + " conditions");
+    if (j.size() > grammar::limits::kMaxStatements)
+      return limit(at, "more than " + std::to_string(grammar::limits::kMaxStatements) + " conditions");
     for (std::size_t k = 0; k < j.size(); ++k) {
       grammar::AttributeCondition c;
       c.where = pointer_append(at, k);
@@ -224,8 +224,9 @@ class SpecReader {
 
   void read_attributes(const json& j) {
     if (!j.is_array()) return add("/attributes", "must be an array of attribute declarations");
-    if (j.size() > kMaxDeclarations)
-      return limit("/attributes", "more than " + std::to_string(kMaxDeclarations) + " declarations");
+    if (j.size() > grammar::limits::kMaxDeclarations)
+      return limit("/attributes",
+                   "more than " + std::to_string(grammar::limits::kMaxDeclarations) + " declarations");
     for (std::size_t k = 0; k < j.size(); ++k) {
       const std::string at = pointer_append("/attributes", k);
       const json& d = j[k];
@@ -289,8 +290,9 @@ class SpecReader {
     spec_.where_start = "/start";
     if (!j.is_array()) return add("/start", "must be an array of start symbols");
     if (j.empty()) return add("/start", "is empty; leave it out for the default start symbol");
-    if (j.size() > limits::kMaxStartSymbols)
-      return limit("/start", "more than " + std::to_string(limits::kMaxStartSymbols) + " start symbols");
+    if (j.size() > grammar::limits::kMaxStartSymbols)
+      return limit("/start",
+                   "more than " + std::to_string(grammar::limits::kMaxStartSymbols) + " start symbols");
     std::set<std::string> seen;
     for (std::size_t i = 0; i < j.size(); ++i) {
       std::string s;
@@ -305,8 +307,8 @@ class SpecReader {
 
   void read_terminals(const json& j) {
     if (!j.is_object()) return add("/terminals", "must be an object from terminal name to its attributes");
-    if (j.size() > limits::kMaxSymbols)
-      return limit("/terminals", "more than " + std::to_string(limits::kMaxSymbols) + " entries");
+    if (j.size() > grammar::limits::kMaxSymbols)
+      return limit("/terminals", "more than " + std::to_string(grammar::limits::kMaxSymbols) + " entries");
     for (const auto& [name, value] : j.items()) {
       const std::string at = pointer_append("/terminals", name);
       if (auto defect = grammar::name_defect(name); !defect.empty()) {
@@ -330,8 +332,8 @@ class SpecReader {
         const std::string kat = pointer_append(at, "keywords");
         if (!k.is_array()) {
           add(kat, "must be an array of keywords");
-        } else if (k.size() > limits::kMaxKeywords) {
-          limit(kat, "more than " + std::to_string(limits::kMaxKeywords) + " keywords");
+        } else if (k.size() > grammar::limits::kMaxKeywords) {
+          limit(kat, "more than " + std::to_string(grammar::limits::kMaxKeywords) + " keywords");
         } else {
           for (std::size_t i = 0; i < k.size(); ++i) {
             std::string keyword;
@@ -435,10 +437,10 @@ GrammarFormat detect_grammar_format(std::string_view document) {
 
 Expected<grammar::GrammarSpec> read_grammar_spec(std::string_view document, GrammarFormat format,
                                                  GrammarFormat* detected) {
-  if (document.size() > limits::kMaxDocumentBytes)
+  if (document.size() > grammar::limits::kMaxDocumentBytes)
     return Error{ErrorCode::limit_exceeded,
                  "the grammar is " + std::to_string(document.size()) + " bytes; the limit is " +
-                     std::to_string(limits::kMaxDocumentBytes) + " bytes (8 MiB)",
+                     std::to_string(grammar::limits::kMaxDocumentBytes) + " bytes (8 MiB)",
                  {Problem{"", "document larger than 8 MiB"}}};
   if (format == GrammarFormat::automatic) format = detect_grammar_format(document);
   if (detected) *detected = format;

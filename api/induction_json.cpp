@@ -1,10 +1,12 @@
 #include "api/induction_json.hpp"
 
 #include <set>
+#include <type_traits>
 
 #include "api/json_body.hpp"
 #include "api/library_json.hpp"
 #include "engine/grammar/names.hpp"
+#include "engine/induction/induce.hpp"
 #include "engine/induction/limits.hpp"
 
 namespace mpseq::api {
@@ -12,7 +14,6 @@ namespace mpseq::api {
 namespace {
 
 using nlohmann::json;
-namespace limits = induction::limits;
 
 struct Problems {
   std::vector<Problem> list;
@@ -32,9 +33,9 @@ void read_terminal_list(const json& j, const std::string& where, std::vector<std
     problems.add(where, "must be an array of terminal names");
     return;
   }
-  if (j.size() > limits::kMaxSequenceSymbols) {
+  if (j.size() > induction::limits::kMaxSequenceSymbols) {
     problems.add(where, "a demonstration of " + std::to_string(j.size()) + " terminals; at most " +
-                            std::to_string(limits::kMaxSequenceSymbols) + " are learned from");
+                            std::to_string(induction::limits::kMaxSequenceSymbols) + " are learned from");
     return;
   }
   for (std::size_t k = 0; k < j.size(); ++k) {
@@ -56,8 +57,9 @@ void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problem
     problems.add("/sequences", "is required: an array of demonstrations, each an array of terminal names");
     return;
   }
-  if (it->size() > limits::kMaxSequences) {
-    problems.add("/sequences", "more than " + std::to_string(limits::kMaxSequences) + " demonstrations");
+  if (it->size() > induction::limits::kMaxSequences) {
+    problems.add("/sequences",
+                 "more than " + std::to_string(induction::limits::kMaxSequences) + " demonstrations");
     return;
   }
   for (std::size_t k = 0; k < it->size(); ++k) {
@@ -78,8 +80,9 @@ void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problem
       if (entry.contains("count")) {
         const auto& c = entry["count"];
         if (!c.is_number_integer() || c.get<long long>() < 1 ||
-            c.get<unsigned long long>() > limits::kMaxCount)
-          problems.add(where + "/count", "must be an integer from 1 to " + std::to_string(limits::kMaxCount));
+            c.get<unsigned long long>() > induction::limits::kMaxCount)
+          problems.add(where + "/count",
+                       "must be an integer from 1 to " + std::to_string(induction::limits::kMaxCount));
         else
           sequence.count = c.get<std::uint64_t>();
       }
@@ -138,23 +141,21 @@ void read_terminals(const json& body, induction::SequenceCorpus& corpus, Problem
   }
 }
 
-// An option: a number within [lo, hi] (an integer when `integer`).
+// An option: a number (an integer >= 0 when `integer`); induction::check_options says which are allowed.
 template <class T>
-void read_number(const json& options, const char* key, T& into, double lo, double hi, bool integer,
-                 Problems& problems) {
+void read_number(const json& options, const char* key, T& into, bool integer, Problems& problems) {
   const auto it = options.find(key);
   if (it == options.end()) return;
   const std::string where = std::string("/options/") + key;
-  if (integer ? !it->is_number_integer() : !it->is_number()) {
-    problems.add(where, integer ? "must be an integer" : "must be a number");
+  if (integer ? !(it->is_number_unsigned() || (it->is_number_integer() && it->get<long long>() >= 0))
+              : !it->is_number()) {
+    problems.add(where, integer ? "must be an integer >= 0" : "must be a number");
     return;
   }
-  const double v = it->get<double>();
-  if (!(v >= lo && v <= hi)) {
-    problems.add(where, "must be between " + json(lo).dump() + " and " + json(hi).dump());
-    return;
-  }
-  into = static_cast<T>(integer ? static_cast<double>(it->get<long long>()) : v);
+  if constexpr (std::is_integral_v<T>)
+    into = integer ? static_cast<T>(it->get<std::uint64_t>()) : static_cast<T>(it->get<double>());
+  else
+    into = static_cast<T>(it->get<double>());
 }
 
 void read_options(const json& body, InductionRequest& request, Problems& problems) {
@@ -184,23 +185,29 @@ void read_options(const json& body, InductionRequest& request, Problems& problem
     else
       problems.add("/options/search", "must be \"beam\", \"mcmc\" or \"beam_then_mcmc\"");
   }
-  const double big = static_cast<double>(induction::limits::kMaxProposals);
-  read_number(*it, "beam_width", o.beam_width, 1, static_cast<double>(induction::limits::kMaxBeamWidth), true,
-              problems);
-  read_number(*it, "expansions", o.expansions, 1, 1000, true, problems);
-  read_number(*it, "patience", o.patience, 0, 1000, true, problems);
-  read_number(*it, "mcmc_steps", o.mcmc_steps, 0, big, true, problems);
-  read_number(*it, "mcmc_patience", o.mcmc_patience, 1, big, true, problems);
-  read_number(*it, "temperature", o.temperature, 1e-6, 1e6, false, problems);
-  read_number(*it, "max_proposals", o.max_proposals, 1, big, true, problems);
-  read_number(*it, "max_chunk_length", o.max_chunk_length, 2, 16, true, problems);
-  read_number(*it, "likelihood_weight", o.score.likelihood_weight, 0, 1e6, false, problems);
-  read_number(*it, "prior_weight", o.score.prior_weight, 0, 1e6, false, problems);
-  read_number(*it, "dirichlet_weight", o.score.dirichlet_weight, 0, 1e6, false, problems);
-  read_number(*it, "dirichlet_alpha", o.score.dirichlet_alpha, 1e-6, 1e6, false, problems);
-  read_number(*it, "poisson_mean", o.score.poisson_mean, 1e-6, 1e3, false, problems);
-  read_number(*it, "em_iterations", o.score.em_iterations, 0, 100, true, problems);
-  read_number(*it, "k_sigma", request.reach.k_sigma, 1e-6, 1e6, false, problems);
+  read_number(*it, "beam_width", o.beam_width, true, problems);
+  read_number(*it, "expansions", o.expansions, true, problems);
+  read_number(*it, "patience", o.patience, true, problems);
+  read_number(*it, "mcmc_steps", o.mcmc_steps, true, problems);
+  read_number(*it, "mcmc_patience", o.mcmc_patience, true, problems);
+  read_number(*it, "temperature", o.temperature, false, problems);
+  read_number(*it, "max_proposals", o.max_proposals, true, problems);
+  read_number(*it, "max_chunk_length", o.max_chunk_length, true, problems);
+  read_number(*it, "likelihood_weight", o.score.likelihood_weight, false, problems);
+  read_number(*it, "prior_weight", o.score.prior_weight, false, problems);
+  read_number(*it, "dirichlet_weight", o.score.dirichlet_weight, false, problems);
+  read_number(*it, "dirichlet_alpha", o.score.dirichlet_alpha, false, problems);
+  read_number(*it, "poisson_mean", o.score.poisson_mean, false, problems);
+  read_number(*it, "em_iterations", o.score.em_iterations, true, problems);
+  // The reach test's k_sigma is the connectibility's, not the search's: check_options does not see it.
+  const double k_sigma = request.reach.k_sigma;
+  read_number(*it, "k_sigma", request.reach.k_sigma, false, problems);
+  if (!(request.reach.k_sigma >= induction::limits::kMinPositive &&
+        request.reach.k_sigma <= induction::limits::kMaxWeight)) {
+    problems.add("/options/k_sigma", "must be between " + json(induction::limits::kMinPositive).dump() +
+                                         " and " + json(induction::limits::kMaxWeight).dump());
+    request.reach.k_sigma = k_sigma;
+  }
 }
 
 }  // namespace
@@ -232,6 +239,8 @@ Expected<InductionRequest> induction_request_from_json(const json& body, const C
   read_sequences(body, request.corpus, problems);
   read_terminals(body, request.corpus, problems);
   read_options(body, request, problems);
+  if (auto ok = induction::check_options(request.options); !ok)
+    for (const auto& p : ok.error().problems) problems.add(p.where, p.message);
   if (body.contains("seed")) {
     const auto& s = body["seed"];
     if (!s.is_number_unsigned())

@@ -11,7 +11,7 @@ namespace {
 using nlohmann::json;
 
 // Builds the document from nlohmann's SAX events with a stack of open containers, as its own DOM
-// parser does, and refuses a container nested deeper than kMaxJsonDepth. The callback parser
+// parser does, and refuses a container nested deeper than limits::kMaxJsonDepth. The callback parser
 // (json::parse with a parser callback) did the same check but scanned the parent container after
 // every member it closed, which is quadratic in the members of one object or array (3.11.2).
 class DepthLimitedBuilder {
@@ -74,9 +74,9 @@ class DepthLimitedBuilder {
     return true;
   }
   // The callback parser counted the containers already open: the outermost is at depth 0, and one
-  // opened with kMaxJsonDepth around it is refused. Stopping there leaves the rest unread.
+  // opened with limits::kMaxJsonDepth around it is refused. Stopping there leaves the rest unread.
   bool open(json::value_t type) {
-    if (stack_.size() >= static_cast<std::size_t>(kMaxJsonDepth)) {
+    if (stack_.size() >= static_cast<std::size_t>(limits::kMaxJsonDepth)) {
       too_deep_ = true;
       return false;
     }
@@ -103,7 +103,7 @@ Expected<nlohmann::json> parse_json_depth_limited(std::string_view text) {
   if (json::sax_parse(text.begin(), text.end(), &builder)) return result;
   if (builder.too_deep())
     return Error{ErrorCode::limit_exceeded,
-                 "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+                 "JSON nested deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels",
                  {Problem{"", "nesting too deep"}}};
   Error error = Error::at("", builder.error());
   error.code = ErrorCode::malformed;
@@ -111,10 +111,10 @@ Expected<nlohmann::json> parse_json_depth_limited(std::string_view text) {
 }
 
 Expected<nlohmann::json> parse_json_body(std::string_view body) {
-  if (body.size() > kMaxBodyBytes)
+  if (body.size() > limits::kMaxBodyBytes)
     return Error{ErrorCode::limit_exceeded,
                  "body of " + std::to_string(body.size()) + " bytes exceeds the limit of " +
-                     std::to_string(kMaxBodyBytes) + " bytes",
+                     std::to_string(limits::kMaxBodyBytes) + " bytes",
                  {Problem{"", "body too large"}}};
   return parse_json_depth_limited(body);
 }

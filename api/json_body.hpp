@@ -4,12 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/limits.hpp"
 #include "engine/core/expected.hpp"
 
 namespace mpseq::api {
-
-inline constexpr std::size_t kMaxBodyBytes = 8u << 20;  // 8 MiB, documented in README
-inline constexpr int kMaxJsonDepth = 64;
 
 // Parses JSON with a nesting limit (so a deeply nested body cannot exhaust the stack) and reports
 // the byte offset of a syntax error. NaN/Infinity are not JSON and are refused by the parser. The

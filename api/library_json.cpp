@@ -1,6 +1,7 @@
 #include "api/library_json.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -48,8 +49,9 @@ bool read_count(const json& j, const std::string& pointer, int lo, int hi, int& 
   return true;
 }
 
-// The basis object {"n": .., "overlap": ..}; overlap defaults to kDefaultOverlap.
-bool read_basis(const json& j, const std::string& pointer, primitives::GaussianBasis& basis,
+// The basis object {"n": .., "overlap": ..} of a primitive over `dims` dimensions; overlap defaults
+// to kDefaultOverlap. The reader takes the numbers; primitives::basis_problems says which basis is allowed.
+bool read_basis(const json& j, const std::string& pointer, int dims, primitives::GaussianBasis& basis,
                 std::vector<Problem>& problems) {
   if (!j.is_object()) {
     add(problems, pointer, "must be an object {\"n\": .., \"overlap\": ..}");
@@ -60,25 +62,17 @@ bool read_basis(const json& j, const std::string& pointer, primitives::GaussianB
     add(problems, pointer_append(pointer, "n"), "is required");
     ok = false;
   } else {
-    ok = read_count(j["n"], pointer_append(pointer, "n"), 1, primitives::kMaxBasisFunctions, basis.n,
-                    problems) &&
+    ok = read_count(j["n"], pointer_append(pointer, "n"), std::numeric_limits<int>::min(),
+                    std::numeric_limits<int>::max(), basis.n, problems) &&
          ok;
   }
   basis.overlap = primitives::kDefaultOverlap;
-  if (j.contains("overlap")) {
-    double o = 0;
-    if (read_number(j["overlap"], pointer_append(pointer, "overlap"), o, problems)) {
-      if (o > 0.0 && o < 1.0)
-        basis.overlap = o;
-      else {
-        add(problems, pointer_append(pointer, "overlap"), "must be in (0, 1)");
-        ok = false;
-      }
-    } else {
-      ok = false;
-    }
-  }
-  return ok;
+  if (j.contains("overlap"))
+    ok = read_number(j["overlap"], pointer_append(pointer, "overlap"), basis.overlap, problems) && ok;
+  if (!ok) return false;
+  const auto found = primitives::basis_problems(basis, dims);
+  for (const auto& p : found) add(problems, pointer + p.where, p.message);
+  return found.empty();
 }
 
 // noise: a number for every dimension or one per dimension; finite and >= 0. Missing means 0.
@@ -169,15 +163,9 @@ Expected<primitives::PrimitivePtr> promp_from_json(const json& j, int dims, cons
     add(problems, pointer_append(pointer, "basis"), "is required");
     return invalid_with("invalid ProMP", std::move(problems));
   }
-  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), basis, problems))
+  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), dims, basis, problems))
     return invalid_with("invalid ProMP", std::move(problems));
   const long long weights = static_cast<long long>(basis.n) * dims;
-  if (weights > primitives::kMaxWeights) {
-    add(problems, pointer_append(pointer_append(pointer, "basis"), "n"),
-        "n * dims = " + std::to_string(weights) + " exceeds the limit of " +
-            std::to_string(primitives::kMaxWeights));
-    return invalid_with("invalid ProMP", std::move(problems));
-  }
   const auto size = static_cast<Eigen::Index>(weights);
   Eigen::VectorXd mean;
   Eigen::MatrixXd cov;
@@ -254,15 +242,9 @@ Expected<primitives::PrimitivePtr> dmp_from_json(const json& j, int dims, const 
     add(problems, pointer_append(pointer, "basis"), "is required");
     return invalid_with("invalid DMP", std::move(problems));
   }
-  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), basis, problems))
+  if (!read_basis(j["basis"], pointer_append(pointer, "basis"), dims, basis, problems))
     return invalid_with("invalid DMP", std::move(problems));
   const long long size = static_cast<long long>(basis.n) * dims;
-  if (size > primitives::kMaxWeights) {
-    add(problems, pointer_append(pointer_append(pointer, "basis"), "n"),
-        "n * dims = " + std::to_string(size) + " exceeds the limit of " +
-            std::to_string(primitives::kMaxWeights));
-    return invalid_with("invalid DMP", std::move(problems));
-  }
   bool ok = true;
   primitives::DmpGains gains;
   if (j.contains("gains")) {
@@ -472,8 +454,9 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const jso
     add(problems, "/dims", "is required: an array of dimension names");
   } else if (!dims_it->is_array() || dims_it->empty()) {
     add(problems, "/dims", "must be a non-empty array of dimension names");
-  } else if (dims_it->size() > kMaxLibraryDims) {
-    add(problems, "/dims", "more than " + std::to_string(kMaxLibraryDims) + " dimensions (limit)");
+  } else if (dims_it->size() > primitives::limits::kMaxDims) {
+    add(problems, "/dims",
+        "more than " + std::to_string(primitives::limits::kMaxDims) + " dimensions (limit)");
   } else {
     std::set<std::string> seen;
     for (std::size_t i = 0; i < dims_it->size(); ++i) {
@@ -493,9 +476,9 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const jso
     add(problems, "/primitives", "is required: an object from name to primitive");
   } else if (!prims_it->is_object()) {
     add(problems, "/primitives", "must be an object from name to primitive");
-  } else if (prims_it->size() > kMaxLibraryPrimitives) {
+  } else if (prims_it->size() > primitives::limits::kMaxPrimitives) {
     add(problems, "/primitives",
-        "more than " + std::to_string(kMaxLibraryPrimitives) + " primitives (limit)");
+        "more than " + std::to_string(primitives::limits::kMaxPrimitives) + " primitives (limit)");
   } else if (problems.empty()) {
     for (auto it = prims_it->begin(); it != prims_it->end(); ++it) {
       const std::string pointer = pointer_append("/primitives", it.key());

@@ -15,11 +15,9 @@
 
 namespace mpseq::api {
 
-inline constexpr std::size_t kMaxLibraryDims = 64;
-inline constexpr std::size_t kMaxLibraryPrimitives = 1000;
-
 // A validated library: finite numbers, matching sizes, symmetric PSD covariances (by factorisation),
-// 1 <= n <= 200 basis functions, n * dims <= 2000, non-negative noise, known and unique dimension names.
+// a basis primitives::basis_problems allows, non-negative noise, known and unique dimension names, at
+// most primitives::limits::kMaxDims dimensions and kMaxPrimitives primitives.
 Expected<std::shared_ptr<const primitives::Library>> library_from_json(const nlohmann::json& json);
 
 // The canonical form: keys sorted, noise a number when equal for every dimension, else one per dimension.

@@ -1,6 +1,9 @@
 #include "api/primitive_handlers.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -12,6 +15,7 @@
 #include "api/problem.hpp"
 #include "engine/primitives/dmp.hpp"
 #include "engine/primitives/learning.hpp"
+#include "engine/primitives/limits.hpp"
 #include "engine/primitives/promp.hpp"
 
 namespace mpseq::api {
@@ -79,9 +83,11 @@ Response handle_condition(const primitives::Library& library, const Request& req
   int samples = kDefaultTrajectorySamples;
   if (body.contains("trajectory_samples")) {
     const auto& t = body["trajectory_samples"];
-    if (!t.is_number_integer() || t.get<long long>() < 1 || t.get<long long>() > kMaxTrajectorySamples)
-      problems.push_back({"/trajectory_samples",
-                          "must be an integer between 1 and " + std::to_string(kMaxTrajectorySamples)});
+    if (!t.is_number_integer() || t.get<long long>() < 1 ||
+        t.get<long long>() > primitives::limits::kMaxTrajectorySamples)
+      problems.push_back(
+          {"/trajectory_samples",
+           "must be an integer between 1 and " + std::to_string(primitives::limits::kMaxTrajectorySamples)});
     else
       samples = t.get<int>();
   }
@@ -91,8 +97,9 @@ Response handle_condition(const primitives::Library& library, const Request& req
     problems.push_back({"/points", "is required: an array of {\"point\", \"phase\"?, \"noise\"?}"});
   } else if (!points_it->is_array()) {
     problems.push_back({"/points", "must be an array"});
-  } else if (points_it->size() > static_cast<std::size_t>(kMaxConditionPoints)) {
-    problems.push_back({"/points", "more than " + std::to_string(kMaxConditionPoints) + " points (limit)"});
+  } else if (points_it->size() > static_cast<std::size_t>(primitives::limits::kMaxConditionPoints)) {
+    problems.push_back({"/points", "more than " + std::to_string(primitives::limits::kMaxConditionPoints) +
+                                       " points (limit)"});
   } else {
     for (std::size_t i = 0; i < points_it->size(); ++i) {
       const auto& entry = (*points_it)[i];
@@ -174,8 +181,9 @@ Response handle_learn(const Request& request) {
   const auto dims_it = body.find("dims");
   if (dims_it == body.end() || !dims_it->is_array() || dims_it->empty()) {
     problems.push_back({"/dims", "is required: a non-empty array of dimension names"});
-  } else if (dims_it->size() > kMaxLibraryDims) {
-    problems.push_back({"/dims", "more than " + std::to_string(kMaxLibraryDims) + " dimensions (limit)"});
+  } else if (dims_it->size() > primitives::limits::kMaxDims) {
+    problems.push_back(
+        {"/dims", "more than " + std::to_string(primitives::limits::kMaxDims) + " dimensions (limit)"});
   } else {
     std::set<std::string> seen;
     for (std::size_t i = 0; i < dims_it->size(); ++i) {
@@ -214,45 +222,40 @@ Response handle_learn(const Request& request) {
     } else {
       if (b.contains("n")) {
         const auto& n = b["n"];
-        if (!n.is_number_integer() || n.get<long long>() < 1 ||
-            n.get<long long>() > primitives::kMaxBasisFunctions)
-          problems.push_back({"/basis/n", "must be an integer between 1 and " +
-                                              std::to_string(primitives::kMaxBasisFunctions)});
+        if (!n.is_number_integer() || n.get<long long>() < std::numeric_limits<int>::min() ||
+            n.get<long long>() > std::numeric_limits<int>::max())
+          problems.push_back({"/basis/n", "must be an integer"});
         else
           options.basis.n = n.get<int>();
       }
-      if (b.contains("overlap")) {
-        double o = 0;
-        if (read_number(b["overlap"], "/basis/overlap", o, problems)) {
-          if (o > 0.0 && o < 1.0)
-            options.basis.overlap = o;
-          else
-            problems.push_back({"/basis/overlap", "must be in (0, 1)"});
-        }
-      }
+      if (b.contains("overlap")) read_number(b["overlap"], "/basis/overlap", options.basis.overlap, problems);
     }
   }
+  bool n_in_query = false;
   if (auto q = request.query.find("n"); q != request.query.end()) {
     char* end = nullptr;
+    errno = 0;
     const long n = std::strtol(q->second.c_str(), &end, 10);
-    if (q->second.empty() || *end != '\0' || n < 1 || n > primitives::kMaxBasisFunctions)
-      problems.push_back(
-          {"?n", "must be an integer between 1 and " + std::to_string(primitives::kMaxBasisFunctions)});
+    if (q->second.empty() || *end != '\0' || errno == ERANGE || n < std::numeric_limits<int>::min() ||
+        n > std::numeric_limits<int>::max())
+      problems.push_back({"?n", "must be an integer"});
     else
       options.basis.n = static_cast<int>(n);
+    n_in_query = true;
   }
-  if (!dims.empty() &&
-      static_cast<long long>(options.basis.n) * static_cast<long long>(dims.size()) > primitives::kMaxWeights)
-    problems.push_back(
-        {"/basis/n", "n * dims exceeds the limit of " + std::to_string(primitives::kMaxWeights)});
+  // The basis itself is primitives::basis_problems' to judge (n * dims needs the dimensions).
+  for (const auto& p :
+       primitives::basis_problems(options.basis, std::max<long long>(1, static_cast<long long>(dims.size()))))
+    problems.push_back({n_in_query && p.where == "/n" ? "?n" : "/basis" + p.where, p.message});
 
   std::vector<primitives::Demonstration> demos;
   const auto demos_it = body.find("demonstrations");
   if (demos_it == body.end() || !demos_it->is_array() || demos_it->empty()) {
     problems.push_back({"/demonstrations", "is required: a non-empty array of {\"time\"?, \"points\"}"});
-  } else if (demos_it->size() > static_cast<std::size_t>(primitives::kMaxDemonstrations)) {
-    problems.push_back({"/demonstrations", "more than " + std::to_string(primitives::kMaxDemonstrations) +
-                                               " demonstrations (limit)"});
+  } else if (demos_it->size() > static_cast<std::size_t>(primitives::limits::kMaxDemonstrations)) {
+    problems.push_back(
+        {"/demonstrations",
+         "more than " + std::to_string(primitives::limits::kMaxDemonstrations) + " demonstrations (limit)"});
   } else if (!dims.empty()) {
     const auto d = static_cast<Eigen::Index>(dims.size());
     for (std::size_t i = 0; i < demos_it->size(); ++i) {

@@ -7,8 +7,6 @@
 
 namespace mpseq::api {
 
-inline constexpr int kMaxConditionPoints = 1000;
-inline constexpr int kMaxTrajectorySamples = 10000;
 inline constexpr int kDefaultTrajectorySamples = 50;
 
 // POST /v1/libraries/{id}/primitives/{name}/condition. params["name"] names the primitive; the body

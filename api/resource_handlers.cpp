@@ -128,7 +128,7 @@ bool is_content_id(std::string_view text) {
 Expected<StoredResource> prepare_resource(ResourceKind kind, const Request& request) {
   if (kind == ResourceKind::grammar) {
     if (is_text_notation(request.content_type)) {
-      if (request.body.size() > kMaxBodyBytes)
+      if (request.body.size() > limits::kMaxBodyBytes)
         return Error{
             ErrorCode::limit_exceeded, "grammar larger than the limit", {Problem{"", "body too large"}}};
       return build_grammar(request.body);
@@ -242,9 +242,9 @@ Response handle_list(const ResourceStore& store, ResourceKind kind, const Reques
     const auto& v = it->second;
     std::size_t parsed = 0;
     const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
-    if (ec != std::errc() || end != v.data() + v.size() || parsed < 1 || parsed > kMaxPageSize)
+    if (ec != std::errc() || end != v.data() + v.size() || parsed < 1 || parsed > limits::kMaxPageSize)
       problems.push_back(
-          {"/query/limit", "limit must be an integer from 1 to " + std::to_string(kMaxPageSize)});
+          {"/query/limit", "limit must be an integer from 1 to " + std::to_string(limits::kMaxPageSize)});
     else
       limit = parsed;
   }

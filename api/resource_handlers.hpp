@@ -49,6 +49,5 @@ Response missing_resource(const ResourceStore& store, ResourceKind kind, std::st
 
 // Default and maximum page sizes of a listing.
 inline constexpr std::size_t kDefaultPageSize = 100;
-inline constexpr std::size_t kMaxPageSize = 1000;
 
 }  // namespace mpseq::api

@@ -11,8 +11,10 @@
 #include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
 #include "api/library_json.hpp"
+#include "api/limits.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/evaluation/evaluate.hpp"
+#include "engine/evaluation/limits.hpp"
 
 namespace mpseq::api {
 
@@ -192,13 +194,14 @@ void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
 
   std::uint64_t u = 0;
   if (j.contains("samples")) {
-    if (reader.integer(j["samples"], base + "/samples", 0, kMaxTrajectoryPhases, u))
+    if (reader.integer(j["samples"], base + "/samples", 0, evaluation::limits::kMaxTrajectoryPhases, u))
       o.trajectory_samples = static_cast<int>(u);
   } else if (j.contains("phases")) {
     const json& list = j["phases"];
-    if (!list.is_array() || list.empty() || list.size() > kMaxTrajectoryPhases) {
-      reader.add(base + "/phases",
-                 "must be an array of 1 to " + std::to_string(kMaxTrajectoryPhases) + " phases in [0, 1]");
+    if (!list.is_array() || list.empty() || list.size() > evaluation::limits::kMaxTrajectoryPhases) {
+      reader.add(base + "/phases", "must be an array of 1 to " +
+                                       std::to_string(evaluation::limits::kMaxTrajectoryPhases) +
+                                       " phases in [0, 1]");
       return;
     }
     std::vector<double> phases(list.size());
@@ -221,12 +224,13 @@ void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
     // Ticks k / rate up to the duration, and the duration itself when it falls between two ticks.
     const double ticks = std::floor(duration * rate);
     std::vector<double> time;
-    if (ticks < kMaxTrajectoryPhases) {
+    if (ticks < evaluation::limits::kMaxTrajectoryPhases) {
       for (int k = 0; k <= static_cast<int>(ticks); ++k) time.push_back(std::min(k / rate, duration));
       if (time.back() < duration) time.push_back(duration);
     }
-    if (time.empty() || time.size() > kMaxTrajectoryPhases)
-      return reader.add(base, "duration × rate asks for more than " + std::to_string(kMaxTrajectoryPhases) +
+    if (time.empty() || time.size() > evaluation::limits::kMaxTrajectoryPhases)
+      return reader.add(base, "duration × rate asks for more than " +
+                                  std::to_string(evaluation::limits::kMaxTrajectoryPhases) +
                                   " samples (limit)");
     job.trajectory_time = std::move(time);
     const auto& t = job.trajectory_time;
@@ -265,18 +269,21 @@ void read_options(const json& j, SequenceJob& job, Reader& reader) {
       else
         reader.add(where, "must be \"per_dimension\" or \"mahalanobis\"");
     } else if (key == "max_depth") {
-      if (reader.integer(v, where, 1, kMaxSequenceDepth, u)) o.max_depth = static_cast<std::uint32_t>(u);
+      if (reader.integer(v, where, 1, limits::kMaxSequenceDepth, u))
+        o.max_depth = static_cast<std::uint32_t>(u);
     } else if (key == "max_evaluations") {
-      if (reader.integer(v, where, 1, 1'000'000'000, u)) o.max_evaluations = u;
+      if (reader.integer(v, where, 1, limits::kMaxEvaluations, u)) o.max_evaluations = u;
     } else if (key == "deadline_ms") {
       if (reader.number(v, where, d)) {
-        if (d <= 0 || d > 3'600'000)
-          reader.add(where, "must be a number of milliseconds in (0, 3600000]");
+        if (d <= 0 || d > limits::kMaxDeadlineMs)
+          reader.add(where, "must be a number of milliseconds in (0, " +
+                                std::to_string(static_cast<long long>(limits::kMaxDeadlineMs)) + "]");
         else
           o.deadline_ms = d;
       }
     } else if (key == "trajectory_samples") {
-      if (reader.integer(v, where, 0, 10000, u)) o.trajectory_samples = static_cast<int>(u);
+      if (reader.integer(v, where, 0, evaluation::limits::kMaxTrajectoryPhases, u))
+        o.trajectory_samples = static_cast<int>(u);
     } else if (key == "trajectory") {
       read_trajectory(v, job, reader);
     } else if (key == "condition_on_transition") {
@@ -334,9 +341,11 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
       reader.add("/mode", "must be \"sample\", \"most_probable\" or \"top_k\"");
   }
   std::uint64_t u = 0;
-  if (body.contains("n") && reader.integer(body["n"], "/n", 1, kMaxSequenceDraws, u))
+  // n is bounded by the answer's size (api/limits.hpp); k is a count here, check_request holds it.
+  if (body.contains("n") && reader.integer(body["n"], "/n", 1, limits::kMaxSequenceDraws, u))
     r.n = static_cast<std::uint32_t>(u);
-  if (body.contains("k") && reader.integer(body["k"], "/k", 1, kMaxSequenceDraws, u))
+  constexpr std::uint64_t kCount = std::numeric_limits<std::uint32_t>::max();
+  if (body.contains("k") && reader.integer(body["k"], "/k", 0, kCount, u))
     r.k = static_cast<std::uint32_t>(u);
   if (body.contains("seed") &&
       reader.integer(body["seed"], "/seed", 0, std::numeric_limits<std::uint64_t>::max(), u))

@@ -17,12 +17,6 @@
 
 namespace mpseq::api {
 
-inline constexpr std::uint32_t kMaxSequenceDraws = 1000;   // n and k, as schemas/sequence_request.json
-inline constexpr std::uint32_t kMaxSequenceDepth = 10000;  // the parse tree is nested JSON that deep
-// Phases of a step's trajectory (options.trajectory: samples, phases, or duration × rate + 1), as
-// schemas/sequence_request.json; the engine refuses more.
-inline constexpr std::uint32_t kMaxTrajectoryPhases = 10000;
-
 // A request ready to evaluate: its resources resolved and its fields read.
 struct SequenceJob {
   std::shared_ptr<const grammar::Grammar> grammar;

@@ -57,7 +57,7 @@ std::string array_of_numbers(std::size_t n) {
 // The deepest the reader allows, as wide as the body limit allows: an array of 64-deep nests.
 std::string deepest_nests(std::size_t bytes) {
   const std::string nest =
-      std::string(api::kMaxJsonDepth - 1, '[') + std::string(api::kMaxJsonDepth - 1, ']');
+      std::string(api::limits::kMaxJsonDepth - 1, '[') + std::string(api::limits::kMaxJsonDepth - 1, ']');
   std::string s = "[";
   while (s.size() + nest.size() + 2 < bytes) s += (s.size() > 1 ? "," : "") + nest;
   return s + "]";
@@ -75,7 +75,7 @@ bool callback_parse(const std::string& text) {
   bool too_deep = false;
   auto guard = [&](int d, json::parse_event_t event, json&) {
     if (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start)
-      too_deep = too_deep || d >= api::kMaxJsonDepth;
+      too_deep = too_deep || d >= api::limits::kMaxJsonDepth;
     return !too_deep;
   };
   const json j = json::parse(text, guard, /*allow_exceptions=*/false);
@@ -115,15 +115,16 @@ BENCHMARK(BM_ReadJsonArrayOfNumbers)
 
 // The limits' extremes, through parse_json_body itself.
 void BM_ReadJsonBodyLimits(benchmark::State& state) {
-  const std::string text =
-      state.range(0) == 0 ? widest_array(api::kMaxBodyBytes) : deepest_nests(api::kMaxBodyBytes);
+  const std::string text = state.range(0) == 0 ? widest_array(api::limits::kMaxBodyBytes)
+                                               : deepest_nests(api::limits::kMaxBodyBytes);
   for (auto _ : state) {
     auto j = api::parse_json_body(text);
     if (!j) state.SkipWithError(j.error().message.c_str());
     benchmark::DoNotOptimize(j);
   }
   state.SetLabel(state.range(0) == 0 ? "8 MiB of [{},{},...]" : "8 MiB of 64-deep nests");
-  per_member(state, state.range(0) == 0 ? text.size() / 3 : text.size() / (2 * api::kMaxJsonDepth - 1),
+  per_member(state,
+             state.range(0) == 0 ? text.size() / 3 : text.size() / (2 * api::limits::kMaxJsonDepth - 1),
              text.size());
 }
 BENCHMARK(BM_ReadJsonBodyLimits)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
@@ -300,7 +301,7 @@ std::string library_json(std::size_t n) {
   return s + "}}";
 }
 
-// One ProMP with the largest covariance (kMaxWeights = 2000: 2000 x 2000 numbers, about 8 MB).
+// One ProMP with the largest covariance (limits::kMaxWeights, 2000: 2000 x 2000 numbers, about 8 MB).
 std::string library_largest_covariance(std::size_t weights) {
   std::string s = R"({"name":"big","dims":["x","y","z","a","b","c","d","e","f","g"],"primitives":{"m":)";
   s += R"({"type":"promp","basis":{"n":)" + std::to_string(weights / 10) + "},\"mean\":[";

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "api/limits.hpp"
 #include "engine/core/expected.hpp"
 
 namespace mpseq::server {
@@ -33,7 +34,7 @@ struct ServerConfig {
   int write_timeout_s = 5;
   int keep_alive_timeout_s = 5;
   int keep_alive_max = 1000;  // requests per connection before it is closed
-  std::size_t max_body_bytes = 8u << 20;
+  std::size_t max_body_bytes = api::limits::kMaxBodyBytes;
   int deadline_ms = 30000;    // per evaluation; a request's own deadline_ms is capped to it
   int drain_timeout_s = 30;   // SIGTERM: how long in-flight work may take before it is cancelled
   std::size_t max_sequences = 10000;  // stored sequence results kept (oldest dropped)

@@ -207,14 +207,15 @@ Expected<Sample> sample_one(const Grammar& grammar, Random& random, const Sample
 
 Expected<std::vector<Sample>> sample(const Grammar& grammar, std::size_t n, std::uint64_t seed,
                                      const SampleOptions& options) {
-  if (n > kMaxSamples)
+  if (n > limits::kMaxSamples)
+    return Error{
+        ErrorCode::limit_exceeded,
+        "n = " + std::to_string(n) + " samples exceeds the limit of " + std::to_string(limits::kMaxSamples),
+        {Problem{"/n", "at most " + std::to_string(limits::kMaxSamples)}}};
+  if (options.max_depth > limits::kMaxSampleDepth)
     return Error{ErrorCode::limit_exceeded,
-                 "n = " + std::to_string(n) + " samples exceeds the limit of " + std::to_string(kMaxSamples),
-                 {Problem{"/n", "at most " + std::to_string(kMaxSamples)}}};
-  if (options.max_depth > kMaxSampleDepth)
-    return Error{ErrorCode::limit_exceeded,
-                 "max_depth exceeds the limit of " + std::to_string(kMaxSampleDepth),
-                 {Problem{"/max_depth", "at most " + std::to_string(kMaxSampleDepth)}}};
+                 "max_depth exceeds the limit of " + std::to_string(limits::kMaxSampleDepth),
+                 {Problem{"/max_depth", "at most " + std::to_string(limits::kMaxSampleDepth)}}};
   std::optional<AttributedSampler> attributed;
   if (grammar.attributes()) attributed.emplace(grammar, options);
   std::vector<Sample> out;

@@ -16,6 +16,7 @@
 
 #include "engine/core/expected.hpp"
 #include "engine/core/random.hpp"
+#include "engine/derivation/limits.hpp"
 #include "engine/grammar/derivation.hpp"
 #include "engine/grammar/grammar.hpp"
 
@@ -26,9 +27,6 @@ struct SampleOptions {
   std::size_t max_nodes = 1'000'000;   // nodes of one tree, so a wide tree cannot exhaust memory
   std::size_t max_attempts = 100'000;  // with user attributes: rule choices tried for one sample
 };
-
-inline constexpr std::size_t kMaxSamples = 10'000;      // per call
-inline constexpr std::size_t kMaxSampleDepth = 10'000;  // the largest max_depth accepted
 
 struct Sample {
   std::vector<grammar::SymbolId> terminals;

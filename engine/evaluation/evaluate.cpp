@@ -10,6 +10,7 @@
 #include "engine/evaluation/budget.hpp"
 #include "engine/evaluation/compatibility.hpp"
 #include "engine/evaluation/explanation.hpp"
+#include "engine/evaluation/limits.hpp"
 #include "engine/evaluation/sequence_scheme.hpp"
 
 namespace mpseq::evaluation {
@@ -43,10 +44,6 @@ const char* to_string(Bound bound) {
 }
 
 namespace {
-
-inline constexpr std::uint32_t kMaxDraws = 10000;
-inline constexpr std::uint32_t kMaxK = 1000;
-inline constexpr int kMaxTrajectorySamples = 10000;
 
 void check_point(const primitives::Point& p, std::size_t dims, const std::string& where,
                  std::vector<Problem>& out) {
@@ -127,6 +124,15 @@ std::vector<Problem> check_request(const grammar::Grammar& grammar, const primit
   }
 
   check_point(request.transition, dims, "/transition", problems);
+  if (request.viapoints.size() > limits::kMaxViapoints)
+    problems.push_back(
+        {"/viapoints", "more than " + std::to_string(limits::kMaxViapoints) + " via-points (limit)"});
+  if (request.targets.size() > limits::kMaxTargetKeys)
+    problems.push_back({"/targets", "more than " + std::to_string(limits::kMaxTargetKeys) + " keys (limit)"});
+  for (const auto& list : request.targets)
+    if (list.points.size() > limits::kMaxTargetsPerKey)
+      problems.push_back({"/targets/" + list.key,
+                          "more than " + std::to_string(limits::kMaxTargetsPerKey) + " targets (limit)"});
   for (std::size_t i = 0; i < request.viapoints.size(); ++i)
     check_point(request.viapoints[i].point, dims, "/viapoints/" + std::to_string(i), problems);
   std::set<std::string> keys;
@@ -151,21 +157,23 @@ std::vector<Problem> check_request(const grammar::Grammar& grammar, const primit
   if (o.max_evaluations < 1) problems.push_back({"/options/max_evaluations", "must be at least 1"});
   if (!(std::isfinite(o.deadline_ms) && o.deadline_ms > 0.0))
     problems.push_back({"/options/deadline_ms", "must be a number of milliseconds > 0"});
-  if (o.trajectory_samples < 0 || o.trajectory_samples > kMaxTrajectorySamples)
-    problems.push_back(
-        {"/options/trajectory_samples", "must be between 0 and " + std::to_string(kMaxTrajectorySamples)});
-  if (o.trajectory_phases.size() > static_cast<std::size_t>(kMaxTrajectorySamples))
+  if (o.trajectory_samples < 0 ||
+      static_cast<std::size_t>(o.trajectory_samples) > limits::kMaxTrajectoryPhases)
+    problems.push_back({"/options/trajectory_samples",
+                        "must be between 0 and " + std::to_string(limits::kMaxTrajectoryPhases)});
+  if (o.trajectory_phases.size() > limits::kMaxTrajectoryPhases)
     problems.push_back({"/options/trajectory/phases",
-                        "more than " + std::to_string(kMaxTrajectorySamples) + " phases (limit)"});
+                        "more than " + std::to_string(limits::kMaxTrajectoryPhases) + " phases (limit)"});
   for (std::size_t i = 0; i < o.trajectory_phases.size(); ++i)
     if (!(o.trajectory_phases[i] >= 0.0 && o.trajectory_phases[i] <= 1.0)) {
       problems.push_back({"/options/trajectory/phases/" + std::to_string(i), "must be a phase in [0, 1]"});
       break;
     }
-  if (request.mode == Mode::sample && (request.n < 1 || request.n > kMaxDraws))
-    problems.push_back({"/n", "must be between 1 and " + std::to_string(kMaxDraws)});
-  if (request.mode == Mode::top_k && (request.k < 1 || request.k > kMaxK))
-    problems.push_back({"/k", "must be between 1 and " + std::to_string(kMaxK)});
+  // Whatever the mode: a request names one n and one k, and either is refused past the limit.
+  if (request.n < 1 || request.n > limits::kMaxDraws)
+    problems.push_back({"/n", "must be between 1 and " + std::to_string(limits::kMaxDraws)});
+  if (request.k < 1 || request.k > limits::kMaxK)
+    problems.push_back({"/k", "must be between 1 and " + std::to_string(limits::kMaxK)});
   return problems;
 }
 

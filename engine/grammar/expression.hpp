@@ -2,7 +2,7 @@
 // The expression language of user-defined attributes (docs/attributes.md): integer, real and boolean
 // values; + - * / %, comparisons, and/or/not, min/max/abs/if, literals and attribute references
 // such as A2.depth or $1.n. No loops, no calls out, no I/O: an expression is a tree of at most
-// kMaxExpressionNodes nodes evaluated once, so its time is bounded by its size. Integer arithmetic is
+// limits::kMaxExpressionNodes nodes evaluated once, so its time is bounded by its size. Integer arithmetic is
 // checked (overflow and division by zero are errors, never undefined behaviour); real results must
 // be finite.
 //
@@ -13,13 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/grammar/limits.hpp"
 #include "engine/grammar/value.hpp"
 
 namespace mpseq::grammar {
-
-inline constexpr std::size_t kMaxExpressionBytes = 1024;
-inline constexpr std::size_t kMaxExpressionNodes = 256;
-inline constexpr std::size_t kMaxExpressionNesting = 32;  // parentheses and operators within each other
 
 // An attribute reference: `occurrence.attribute`, split at the last '.'.
 struct Reference {

@@ -30,8 +30,8 @@ class Parser {
   ParsedExpression run() {
     ParsedExpression out;
     try {
-      if (text_.size() > kMaxExpressionBytes)
-        fail(0, "expression is longer than " + std::to_string(kMaxExpressionBytes) + " bytes");
+      if (text_.size() > limits::kMaxExpressionBytes)
+        fail(0, "expression is longer than " + std::to_string(limits::kMaxExpressionBytes) + " bytes");
       for (std::size_t i = 0; i < text_.size(); ++i) {
         const auto c = static_cast<unsigned char>(text_[i]);
         if (c >= 0x80 || (c < 0x20 && c != '\t') || c == '#' || c == '|' || c == '"' || c == '\\')
@@ -73,8 +73,8 @@ class Parser {
   }
 
   std::uint32_t add(ExpressionNode node) {
-    if (expr_.nodes.size() >= kMaxExpressionNodes)
-      fail(node.offset, "expression has more than " + std::to_string(kMaxExpressionNodes) + " parts");
+    if (expr_.nodes.size() >= limits::kMaxExpressionNodes)
+      fail(node.offset, "expression has more than " + std::to_string(limits::kMaxExpressionNodes) + " parts");
     node.start = node.args.size() == 2 && node.op != Op::min && node.op != Op::max
                      ? expr_.nodes[node.args[0]].start
                      : node.offset;
@@ -92,9 +92,9 @@ class Parser {
   struct Nest {
     Parser& p;
     Nest(Parser& parser, std::size_t at) : p(parser) {
-      if (++p.depth_ > kMaxExpressionNesting)
-        p.fail(at,
-               "expression is nested more than " + std::to_string(kMaxExpressionNesting) + " levels deep");
+      if (++p.depth_ > limits::kMaxExpressionNesting)
+        p.fail(at, "expression is nested more than " + std::to_string(limits::kMaxExpressionNesting) +
+                       " levels deep");
     }
     ~Nest() { --p.depth_; }
   };

@@ -15,5 +15,15 @@ inline constexpr std::size_t kMaxRhsLength = 1024;          // symbols on one ri
 inline constexpr std::size_t kMaxStartSymbols = 1024;
 inline constexpr std::size_t kMaxKeywords = 64;   // keywords of one terminal
 inline constexpr std::size_t kMaxProblems = 200;  // reported before giving up on a document
+inline constexpr std::size_t kMaxReferenceBytes = 2 * kMaxNameBytes;  // an assignment's target, "A2.depth"
+inline constexpr std::size_t kMaxDeclarations = 65536;                // attribute declarations of a grammar
+inline constexpr std::size_t kMaxStatements = 256;  // assignments, and conditions, of one rule
+// An expression of an attribute program is a tree of at most kMaxExpressionNodes nodes evaluated
+// once, so its time is bounded by its size.
+inline constexpr std::size_t kMaxExpressionBytes = 1024;
+inline constexpr std::size_t kMaxExpressionNodes = 256;
+inline constexpr std::size_t kMaxExpressionNesting = 32;   // parentheses and operators within each other
+inline constexpr std::size_t kMaxSequenceLength = 10'000;  // terminals parsed at once: Viterbi trees stay
+                                                           // shallow enough to print
 
 }  // namespace mpseq::grammar::limits

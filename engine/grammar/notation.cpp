@@ -93,11 +93,7 @@ class LineReader {
   mutable LineLocator locate_;
 };
 
-struct Failure {};
-
-constexpr std::size_t kMaxStatements = 256;      // assignments, and conditions, of one rule
-constexpr std::size_t kMaxDeclarations = 65536;  // attribute declarations of a grammar  // abandons the rest
-                                                 // of a line once its problem is recorded
+struct Failure {};  // abandons the rest of a line once its problem is recorded
 
 class NotationParser {
  public:
@@ -228,7 +224,7 @@ class NotationParser {
       body.remove_suffix(1);
       while (!body.empty() && is_space(body.back())) body.remove_suffix(1);
       if (body.empty()) fail(body_where, "empty condition; write one such as cond(A.n > 0)");
-      if (rule.conditions.size() >= kMaxStatements) fail(where, "too many conditions on one rule");
+      if (rule.conditions.size() >= limits::kMaxStatements) fail(where, "too many conditions on one rule");
       rule.conditions.push_back(AttributeCondition{std::string(body), body_where});
       return true;
     }
@@ -236,7 +232,7 @@ class NotationParser {
     const std::string expression_where = in.where();
     std::string_view expression = in.rest();
     if (expression.empty()) fail(expression_where, "nothing after '='; an expression must follow");
-    if (rule.assignments.size() >= kMaxStatements) fail(where, "too many assignments on one rule");
+    if (rule.assignments.size() >= limits::kMaxStatements) fail(where, "too many assignments on one rule");
     rule.assignments.push_back(
         AttributeAssignment{std::move(target), std::string(expression), where, expression_where});
     return true;
@@ -456,9 +452,9 @@ class NotationParser {
       d.initial = *v;
       if (!in.at_end()) fail(in.where(), "unexpected text after the initial value");
     }
-    if (spec_.attributes.size() >= kMaxDeclarations) {
+    if (spec_.attributes.size() >= limits::kMaxDeclarations) {
       limit_hit_ = true;
-      fail(where, "more than " + std::to_string(kMaxDeclarations) + " attribute declarations");
+      fail(where, "more than " + std::to_string(limits::kMaxDeclarations) + " attribute declarations");
     }
     spec_.attributes.push_back(std::move(d));
   }

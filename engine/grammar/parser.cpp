@@ -483,10 +483,10 @@ class Chart {
 }  // namespace
 
 Expected<std::vector<SymbolId>> to_sequence(const Grammar& grammar, std::span<const std::string> names) {
-  if (names.size() > kMaxSequenceLength)
+  if (names.size() > limits::kMaxSequenceLength)
     return Error{ErrorCode::limit_exceeded,
                  "the sequence has " + std::to_string(names.size()) + " symbols; the limit is " +
-                     std::to_string(kMaxSequenceLength),
+                     std::to_string(limits::kMaxSequenceLength),
                  {Problem{"/sequence", "too long"}}};
   std::vector<SymbolId> out;
   std::vector<Problem> problems;
@@ -518,9 +518,9 @@ Parser::Parser(const Grammar& grammar) : grammar_(&grammar), tables_(build_table
 
 Expected<ParseResult> Parser::parse(std::span<const SymbolId> sequence, const ParseOptions& options) const {
   if (!tables_->defect.empty()) return Error{ErrorCode::unsolvable, tables_->defect, {}};
-  if (sequence.size() > kMaxSequenceLength)
+  if (sequence.size() > limits::kMaxSequenceLength)
     return Error{ErrorCode::limit_exceeded,
-                 "the sequence is longer than " + std::to_string(kMaxSequenceLength),
+                 "the sequence is longer than " + std::to_string(limits::kMaxSequenceLength),
                  {Problem{"/sequence", "too long"}}};
   for (std::size_t i = 0; i < sequence.size(); ++i)
     if (sequence[i] >= grammar_->symbol_count() || grammar_->is_nonterminal(sequence[i]))

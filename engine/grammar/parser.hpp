@@ -23,10 +23,9 @@
 #include "engine/core/expected.hpp"
 #include "engine/grammar/derivation.hpp"
 #include "engine/grammar/grammar.hpp"
+#include "engine/grammar/limits.hpp"
 
 namespace mpseq::grammar {
-
-inline constexpr std::size_t kMaxSequenceLength = 10'000;  // Viterbi trees stay shallow enough to print
 
 struct ParseOptions {
   std::size_t max_items = 4'000'000;    // chart items and constituents (~200 MB); beyond, limit_exceeded

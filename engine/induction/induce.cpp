@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -28,38 +29,44 @@ const char* to_string(SearchKind kind) {
 
 namespace {
 
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+}  // namespace
+
 Expected<void> check_options(const InductionOptions& o) {
   std::vector<Problem> problems;
-  const auto positive = [&](double v, const char* name) {
-    if (!(std::isfinite(v) && v >= 0.0))
-      problems.push_back({std::string("/options/") + name, "must be a finite number >= 0"});
+  const auto within = [&](double v, double lo, double hi, const char* name) {
+    if (!(std::isfinite(v) && v >= lo && v <= hi))
+      problems.push_back({std::string("/options/") + name,
+                          "must be between " + number_text(lo) + " and " + number_text(hi)});
   };
-  positive(o.score.likelihood_weight, "likelihood_weight");
-  positive(o.score.prior_weight, "prior_weight");
-  positive(o.score.dirichlet_weight, "dirichlet_weight");
-  if (!(std::isfinite(o.score.dirichlet_alpha) && o.score.dirichlet_alpha > 0.0))
-    problems.push_back({"/options/dirichlet_alpha", "must be a finite number > 0"});
-  if (!(std::isfinite(o.score.poisson_mean) && o.score.poisson_mean > 0.0))
-    problems.push_back({"/options/poisson_mean", "must be a finite number > 0"});
-  if (!(std::isfinite(o.temperature) && o.temperature > 0.0))
-    problems.push_back({"/options/temperature", "must be a finite number > 0"});
-  if (o.score.em_iterations > 100) problems.push_back({"/options/em_iterations", "at most 100"});
-  if (o.beam_width < 1 || o.beam_width > limits::kMaxBeamWidth)
-    problems.push_back({"/options/beam_width", "between 1 and " + std::to_string(limits::kMaxBeamWidth)});
-  if (o.expansions < 1 || o.expansions > 1000)
-    problems.push_back({"/options/expansions", "between 1 and 1000"});
-  if (o.max_proposals > limits::kMaxProposals)
-    problems.push_back({"/options/max_proposals", "at most " + std::to_string(limits::kMaxProposals)});
-  if (o.mcmc_steps > limits::kMaxProposals)
-    problems.push_back({"/options/mcmc_steps", "at most " + std::to_string(limits::kMaxProposals)});
-  if (o.max_chunk_length < 2 || o.max_chunk_length > 16)
-    problems.push_back({"/options/max_chunk_length", "between 2 and 16"});
+  within(o.score.likelihood_weight, 0, limits::kMaxWeight, "likelihood_weight");
+  within(o.score.prior_weight, 0, limits::kMaxWeight, "prior_weight");
+  within(o.score.dirichlet_weight, 0, limits::kMaxWeight, "dirichlet_weight");
+  within(o.score.dirichlet_alpha, limits::kMinPositive, limits::kMaxWeight, "dirichlet_alpha");
+  within(o.score.poisson_mean, limits::kMinPositive, limits::kMaxPoissonMean, "poisson_mean");
+  within(o.temperature, limits::kMinPositive, limits::kMaxWeight, "temperature");
+  const auto count = [&](std::size_t v, std::size_t lo, std::size_t hi, const char* name) {
+    if (v < lo || v > hi)
+      problems.push_back({std::string("/options/") + name,
+                          "must be between " + std::to_string(lo) + " and " + std::to_string(hi)});
+  };
+  count(o.score.em_iterations, 0, limits::kMaxEmIterations, "em_iterations");
+  count(o.beam_width, 1, limits::kMaxBeamWidth, "beam_width");
+  count(o.expansions, 1, limits::kMaxExpansions, "expansions");
+  count(o.patience, 0, limits::kMaxExpansions, "patience");
+  count(o.mcmc_steps, 0, limits::kMaxProposals, "mcmc_steps");
+  count(o.mcmc_patience, 1, limits::kMaxProposals, "mcmc_patience");
+  count(o.max_proposals, 1, limits::kMaxProposals, "max_proposals");
+  count(o.max_chunk_length, limits::kMinChunkLength, limits::kMaxChunkLength, "max_chunk_length");
   if (problems.empty()) return {};
   std::string message = problems.front().where + ": " + problems.front().message;
   return Error::invalid(std::move(message), std::move(problems));
 }
-
-}  // namespace
 
 Expected<InductionResult> induce(const SequenceCorpus& corpus, const InductionOptions& options,
                                  const Connectibility* connectibility, const InductionControl& control) {

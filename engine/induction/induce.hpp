@@ -70,6 +70,10 @@ struct InductionResult {
   InductionReport report;
 };
 
+// The options' problems, located at /options/NAME: each option within engine/induction/limits.hpp.
+// induce() asks it first; a reader asks it too, to answer before a run starts.
+Expected<void> check_options(const InductionOptions& options);
+
 // Checks the corpus and options, searches, and returns the learned grammar (already validated and
 // buildable). With `connectibility`, no learned grammar puts two terminals next to each other that
 // it says cannot follow each other (demonstrated pairs always can). Fails with invalid_input for a

@@ -16,5 +16,14 @@ inline constexpr std::size_t kMaxTerminals = 256;            // distinct termina
 inline constexpr std::uint64_t kMaxCount = 1'000'000'000;    // the count of one demonstration
 inline constexpr std::size_t kMaxProposals = 1'000'000;      // the largest max_proposals accepted
 inline constexpr std::size_t kMaxBeamWidth = 64;
+inline constexpr std::size_t kMaxExpansions = 1000;  // beam expansions, and the beam's patience
+inline constexpr std::size_t kMinChunkLength = 2;    // max_chunk_length: the shortest chunk is a pair
+inline constexpr std::size_t kMaxChunkLength = 16;
+inline constexpr std::size_t kMaxEmIterations = 100;
+// The score's weights, the temperature, dirichlet_alpha and k_sigma lie in [0 or kMinPositive, kMaxWeight];
+// poisson_mean, a chunk's expected length, at most kMaxPoissonMean.
+inline constexpr double kMinPositive = 1e-6;
+inline constexpr double kMaxWeight = 1e6;
+inline constexpr double kMaxPoissonMean = 1e3;
 
 }  // namespace mpseq::induction::limits

@@ -2,8 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace mpseq::primitives {
+
+std::vector<Problem> basis_problems(const GaussianBasis& basis, long long dims) {
+  std::vector<Problem> problems;
+  const bool n_fits = basis.n >= 1 && basis.n <= limits::kMaxBasisFunctions;
+  if (!n_fits)
+    problems.push_back(
+        {"/n", "must be an integer between 1 and " + std::to_string(limits::kMaxBasisFunctions)});
+  if (!(basis.overlap > 0.0 && basis.overlap < 1.0)) problems.push_back({"/overlap", "must be in (0, 1)"});
+  if (n_fits && basis.n * dims > limits::kMaxWeights)
+    problems.push_back({"/n", "n * dims = " + std::to_string(basis.n * dims) + " exceeds the limit of " +
+                                  std::to_string(limits::kMaxWeights)});
+  return problems;
+}
 
 double GaussianBasis::width() const {
   return -1.0 / (8.0 * static_cast<double>(n) * static_cast<double>(n) * std::log(overlap));

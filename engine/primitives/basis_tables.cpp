@@ -27,9 +27,9 @@ namespace {
 // Every ProMP and DMP is built on tables, and their activations at one phase live in a fixed
 // buffer (Activations): a basis past the documented limit must stop here, not overrun it.
 GaussianBasis checked(GaussianBasis basis) {
-  if (basis.n < 1 || basis.n > kMaxBasisFunctions)
+  if (basis.n < 1 || basis.n > limits::kMaxBasisFunctions)
     throw std::length_error("basis functions per dimension must be between 1 and " +
-                            std::to_string(kMaxBasisFunctions));
+                            std::to_string(limits::kMaxBasisFunctions));
   return basis;
 }
 }  // namespace

@@ -72,13 +72,10 @@ DMP::DMP(GaussianBasis basis, DmpGains gains, Eigen::VectorXd weights, Gaussian 
 
 Expected<std::shared_ptr<const DMP>> DMP::create(GaussianBasis basis, DmpGains gains, Eigen::VectorXd weights,
                                                  Gaussian start, Gaussian goal, Eigen::VectorXd noise) {
-  if (basis.n < 1 || basis.n > kMaxBasisFunctions)
-    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
-  if (!(basis.overlap > 0.0 && basis.overlap < 1.0)) return Error::at("/basis/overlap", "must be in (0, 1)");
   const Eigen::Index d = noise.size();
+  if (auto problems = basis_problems(basis, d); !problems.empty())
+    return Error::at("/basis" + problems.front().where, problems.front().message);
   if (d < 1) return Error::at("", "a primitive needs at least one dimension");
-  if (static_cast<long long>(basis.n) * d > kMaxWeights)
-    return Error::at("/basis/n", "n * dims exceeds the limit of " + std::to_string(kMaxWeights));
   for (auto [value, name] : {std::pair{gains.stiffness, "/stiffness"}, std::pair{gains.damping, "/damping"},
                              std::pair{gains.alpha_phase, "/alpha_phase"}})
     if (!(std::isfinite(value) && value > 0.0)) return Error::at(name, "must be a finite number > 0");

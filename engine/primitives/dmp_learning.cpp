@@ -44,11 +44,9 @@ Gaussian region_of(const Eigen::MatrixXd& x, double regulariser) {
 Expected<std::shared_ptr<const DMP>> learn_dmp(const std::vector<Demonstration>& demos, int dims,
                                                const LearnOptions& options, DmpGains gains) {
   if (auto ok = check_demonstrations(demos, dims); !ok) return ok.error();
+  if (auto problems = basis_problems(options.basis, dims); !problems.empty())
+    return Error::at("/basis" + problems.front().where, problems.front().message);
   const int n = options.basis.n;
-  if (n < 1 || n > kMaxBasisFunctions)
-    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
-  if (static_cast<long long>(n) * dims > kMaxWeights)
-    return Error::at("/basis/n", "n * dims exceeds the limit of " + std::to_string(kMaxWeights));
   const auto m = static_cast<Eigen::Index>(demos.size());
   const Eigen::Index size = static_cast<Eigen::Index>(n) * dims;
   Eigen::MatrixXd starts(m, dims), goals(m, dims);

@@ -23,9 +23,9 @@ Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int
   };
   if (dims < 1) return Error::at("/dims", "at least one dimension is needed");
   if (demos.empty()) return Error::at("/demonstrations", "at least one demonstration is needed");
-  if (demos.size() > static_cast<std::size_t>(kMaxDemonstrations))
+  if (demos.size() > static_cast<std::size_t>(limits::kMaxDemonstrations))
     return Error{ErrorCode::limit_exceeded,
-                 "more than " + std::to_string(kMaxDemonstrations) + " demonstrations",
+                 "more than " + std::to_string(limits::kMaxDemonstrations) + " demonstrations",
                  {Problem{"/demonstrations", "too many demonstrations"}}};
   for (std::size_t i = 0; i < demos.size(); ++i) {
     const auto& d = demos[i];
@@ -45,11 +45,9 @@ Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int
 Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<Demonstration>& demos, int dims,
                                                    const LearnOptions& options) {
   if (auto ok = check_demonstrations(demos, dims); !ok) return ok.error();
+  if (auto problems = basis_problems(options.basis, dims); !problems.empty())
+    return Error::at("/basis" + problems.front().where, problems.front().message);
   const int n = options.basis.n;
-  if (n < 1 || n > kMaxBasisFunctions)
-    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
-  if (static_cast<long long>(n) * dims > kMaxWeights)
-    return Error::at("/basis/n", "n * dims exceeds the limit of " + std::to_string(kMaxWeights));
   const Eigen::Index size = static_cast<Eigen::Index>(n) * dims;
   const auto m = static_cast<Eigen::Index>(demos.size());
 

@@ -20,8 +20,6 @@
 
 namespace mpseq::primitives {
 
-inline constexpr int kMaxDemonstrations = 10000;
-
 struct Demonstration {
   Eigen::VectorXd time;    // one stamp per sample, strictly increasing; empty: evenly spaced
   Eigen::MatrixXd points;  // samples x dims

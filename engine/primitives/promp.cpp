@@ -55,13 +55,10 @@ ProMP::ProMP(std::shared_ptr<const BasisTables> tables, int dims, Eigen::VectorX
 
 Expected<std::shared_ptr<const ProMP>> ProMP::create(GaussianBasis basis, int dims, Eigen::VectorXd mean,
                                                      Eigen::MatrixXd cov, Eigen::VectorXd noise) {
-  if (basis.n < 1 || basis.n > kMaxBasisFunctions)
-    return Error::at("/basis/n", "must be between 1 and " + std::to_string(kMaxBasisFunctions));
-  if (!(basis.overlap > 0.0 && basis.overlap < 1.0)) return Error::at("/basis/overlap", "must be in (0, 1)");
+  if (auto problems = basis_problems(basis, dims); !problems.empty())
+    return Error::at("/basis" + problems.front().where, problems.front().message);
   if (dims < 1) return Error::at("", "a primitive needs at least one dimension");
   const long long weights = static_cast<long long>(basis.n) * dims;
-  if (weights > kMaxWeights)
-    return Error{ErrorCode::limit_exceeded, "n * dims exceeds " + std::to_string(kMaxWeights), {}};
   if (mean.size() != weights)
     return Error::at("/mean", "must have n * dims = " + std::to_string(weights) + " entries");
   if (!mean.allFinite()) return Error::at("/mean", "must be finite");

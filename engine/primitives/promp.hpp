@@ -15,8 +15,6 @@
 
 namespace mpseq::primitives {
 
-inline constexpr int kMaxWeights = 2000;  // n * dims: the covariance is at most 2000 x 2000 (32 MB)
-
 class ProMP final : public Primitive {
  public:
   // Checks sizes, finiteness, a symmetric PSD covariance and non-negative noise (one per dimension).

@@ -3,11 +3,12 @@
 #include <string>
 
 #include "api/handler.hpp"
+#include "api/limits.hpp"
 #include "engine/core/expected.hpp"
 
 namespace mpseq::cli {
 
-inline constexpr std::size_t kMaxFileBytes = 8u << 20;  // the same limit as an HTTP body
+inline constexpr std::size_t kMaxFileBytes = api::limits::kMaxBodyBytes;  // the same limit as an HTTP body
 
 // The whole file, or an error naming it (missing, unreadable, a directory, over the limit).
 Expected<std::string> read_input_file(const std::string& path);

@@ -9,6 +9,7 @@
 #include "api/grammar_handlers.hpp"
 #include "api/grammar_json.hpp"
 #include "api/problem.hpp"
+#include "engine/derivation/limits.hpp"
 #include "server/cli/cli_io.hpp"
 #include "server/cli/commands.hpp"
 
@@ -42,7 +43,9 @@ void add_sample(CLI::App& app, int& status) {
   auto* cmd =
       app.add_subcommand("sample", "print sentences of the grammar (its attribute conditions respected) with trees and probabilities");
   cmd->add_option("--grammar", args->grammar, "grammar file (text notation, NLTK or JSON)")->required();
-  cmd->add_option("--n", args->n, "number of sentences (1 to 10000)")->capture_default_str();
+  cmd->add_option("--n", args->n,
+                  "number of sentences (1 to " + std::to_string(derivation::limits::kMaxSamples) + ")")
+      ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed; the same seed gives the same sentences everywhere")
       ->capture_default_str();
   cmd->add_option("--max-depth", args->max_depth, "depth bound of a derivation (default 64)");

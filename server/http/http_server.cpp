@@ -10,6 +10,7 @@
 #include "api/problem.hpp"
 #include "server/http/connection_probe.hpp"
 #include "server/http/request_id.hpp"
+#include "server/limits.hpp"
 #include "server/logging.hpp"
 
 // Why these numbers (defaults in server/config.hpp, all overridable):
@@ -26,7 +27,7 @@
 //   read) for 5 s is dropped. They cannot stop a client that trickles a byte every few seconds
 //   (slowloris) or floods headers up to 0.11.4's limits: that is the front proxy's job (nginx:
 //   client_header_timeout, client_body_timeout, large_client_header_buffers, limit_conn).
-// - payload limit 8 MiB (--max-body, api::kMaxBodyBytes), enforced twice: on Content-Length before
+// - payload limit 8 MiB (--max-body, api::limits::kMaxBodyBytes), enforced twice: on Content-Length before
 //   the body is read (request_screen) and by httplib's set_payload_max_length.
 namespace mpseq::server {
 namespace {
@@ -115,7 +116,7 @@ const char* reason(int status) {
 // connecting at once overflow that accept queue and the dropped SYNs come back after the kernel's
 // 1 s retransmission timeout (p99 near 900 ms under wrk against a p50 of 30 ms). The kernel caps this
 // at net.core.somaxconn.
-constexpr int kListenBacklog = 1024;
+using limits::kListenBacklog;
 
 }  // namespace
 

@@ -3,6 +3,8 @@
 #include <array>
 #include <charconv>
 
+#include "server/limits.hpp"
+
 namespace mpseq::server {
 namespace {
 
@@ -34,7 +36,7 @@ std::size_t declared_length(const HttpRequest& head) {
 // std::regex_match(".*"), whose libstdc++ executor recurses once per character, ~0.7 KiB of stack a
 // byte: an 8 KiB path (its URI limit) touches ~5 MiB of a connection thread's stack, and those pages
 // stay resident, so 64 threads would hold hundreds of MiB. The screen runs before routing.
-constexpr std::size_t kMaxPathBytes = 1024;
+using limits::kMaxPathBytes;
 
 std::optional<Rejection> screen_head(const HttpRequest& head, std::size_t max_body_bytes) {
   if (head.path.size() > kMaxPathBytes)

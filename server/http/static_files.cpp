@@ -5,10 +5,12 @@
 #include <map>
 #include <sstream>
 
+#include "server/limits.hpp"
+
 namespace mpseq::server {
 namespace {
 
-constexpr std::uintmax_t kMaxFileBytes = 16u << 20;
+using limits::kMaxStaticFileBytes;
 
 }  // namespace
 
@@ -59,7 +61,8 @@ std::optional<HttpResponse> StaticFiles::serve(const std::string& path) const {
   if (resolved_text.size() <= root_.size() || resolved_text.compare(0, root_.size(), root_) != 0 ||
       resolved_text[root_.size()] != '/')
     return std::nullopt;
-  if (!std::filesystem::is_regular_file(resolved, ec) || std::filesystem::file_size(resolved, ec) > kMaxFileBytes)
+  if (!std::filesystem::is_regular_file(resolved, ec) ||
+      std::filesystem::file_size(resolved, ec) > kMaxStaticFileBytes)
     return std::nullopt;
   std::ifstream in(resolved, std::ios::binary);
   if (!in) return std::nullopt;

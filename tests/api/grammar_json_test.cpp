@@ -173,20 +173,20 @@ TEST(GrammarJson, DeepTreesSerialiseWithoutRecursion) {
   // Left recursion: Earley's chart stays linear, and the tree is 10 000 levels deep.
   auto g = load_grammar("S -> S a (0.5) | a (0.5)\n");
   ASSERT_TRUE(g.has_value());
-  std::vector<grammar::SymbolId> w(grammar::kMaxSequenceLength, *(*g)->find("a"));
+  std::vector<grammar::SymbolId> w(grammar::limits::kMaxSequenceLength, *(*g)->find("a"));
   auto r = grammar::parse(**g, w);
   ASSERT_TRUE(r && r->best);
   const json tree = derivation_to_json(**g, r->best->tree);
   const std::string text = json_text(tree);  // dump() recurses per level: 20 000 frames
   EXPECT_GT(text.size(), 10000u * 40);
-  EXPECT_EQ(r->best->tree.depth(), grammar::kMaxSequenceLength + 1);
+  EXPECT_EQ(r->best->tree.depth(), grammar::limits::kMaxSequenceLength + 1);
 }
 
 TEST(GrammarJson, RightRecursionBeyondTheChartBudgetIsAQuickError) {
   // Right recursion makes Earley's chart quadratic: 10 000 symbols need 50 million constituents.
   auto g = load_grammar("S -> a S (0.5) | a (0.5)\n");
   ASSERT_TRUE(g.has_value());
-  std::vector<grammar::SymbolId> w(grammar::kMaxSequenceLength, *(*g)->find("a"));
+  std::vector<grammar::SymbolId> w(grammar::limits::kMaxSequenceLength, *(*g)->find("a"));
   auto r = grammar::parse(**g, w);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::limit_exceeded);

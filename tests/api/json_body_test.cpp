@@ -53,7 +53,7 @@ std::string reference_answer(std::string_view body) {
   bool too_deep = false;
   auto guard = [&](int d, json::parse_event_t event, json&) {
     if (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start)
-      too_deep = too_deep || d >= kMaxJsonDepth;
+      too_deep = too_deep || d >= limits::kMaxJsonDepth;
     return !too_deep;
   };
   try {
@@ -188,7 +188,7 @@ TEST(JsonBody, ANumberBeyondADoubleIsMalformed) {
 }
 
 TEST(JsonBody, TheSizeLimitComesFirst) {
-  const std::string body(kMaxBodyBytes + 1, '[');
+  const std::string body(limits::kMaxBodyBytes + 1, '[');
   const auto j = parse_json_body(body);
   ASSERT_FALSE(j);
   EXPECT_EQ(j.error().code, ErrorCode::limit_exceeded);

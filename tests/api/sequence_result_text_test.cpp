@@ -21,6 +21,7 @@
 #include "api/json_text.hpp"
 #include "api/json_writer.hpp"
 #include "api/library_json.hpp"
+#include "api/limits.hpp"
 #include "api/sequence_json.hpp"
 #include "api/sequence_result_text.hpp"
 #include "engine/core/random.hpp"
@@ -521,7 +522,7 @@ Evaluated chain(std::uint32_t levels) {
 }
 
 TEST(SequenceResultText, DeepTreeIsTheTreesValue) {
-  const Evaluated e = chain(kMaxSequenceDepth);
+  const Evaluated e = chain(api::limits::kMaxSequenceDepth);
   expect_reference_value(e);
 }
 

@@ -28,7 +28,7 @@ double chi_square_critical(int df) {
 
 TEST(Sampler, PaperGrammar2LengthsFollowTheGeometricLaw) {
   const Grammar g = make_grammar(testing::kPaperGrammar2);
-  const std::size_t n = kMaxSamples;
+  const std::size_t n = limits::kMaxSamples;
   auto samples = sample(g, n, 42);
   ASSERT_TRUE(samples.has_value()) << samples.error().message;
   std::map<std::size_t, double> count;
@@ -167,9 +167,9 @@ TEST(Sampler, DepthBoundEndsInAClearError) {
 
 TEST(Sampler, LimitsOnNAndDepth) {
   const Grammar g = make_grammar(testing::kPaperGrammar2);
-  EXPECT_EQ(sample(g, kMaxSamples + 1, 1).error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(sample(g, limits::kMaxSamples + 1, 1).error().code, ErrorCode::limit_exceeded);
   SampleOptions options;
-  options.max_depth = kMaxSampleDepth + 1;
+  options.max_depth = limits::kMaxSampleDepth + 1;
   EXPECT_EQ(sample(g, 1, 1, options).error().code, ErrorCode::limit_exceeded);
 }
 

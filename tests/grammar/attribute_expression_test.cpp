@@ -158,8 +158,8 @@ TEST(AttributeExpression, SyntaxErrorsAreLocated) {
 // No expression runs long: nesting, size and length are bounded, so deep or huge input is refused
 // with a message rather than recursing or looping.
 TEST(AttributeExpression, SizeAndNestingAreBounded) {
-  std::string deep(kMaxExpressionNesting + 1, '(');
-  deep += "1" + std::string(kMaxExpressionNesting + 1, ')');
+  std::string deep(limits::kMaxExpressionNesting + 1, '(');
+  deep += "1" + std::string(limits::kMaxExpressionNesting + 1, ')');
   auto parsed = parse_expression(deep);
   ASSERT_FALSE(parsed.expression);
   EXPECT_NE(parsed.problem.message.find("nested more than"), std::string::npos);

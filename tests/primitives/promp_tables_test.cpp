@@ -125,13 +125,13 @@ TEST(ProMPReach, TabulatedGridAgreesWithReachPhaseByPhase) {
   }
 }
 
-// Activations at one phase live in a buffer of kMaxBasisFunctions: tables for a larger (or empty)
+// Activations at one phase live in a buffer of limits::kMaxBasisFunctions: tables for a larger (or empty)
 // basis refuse to exist rather than let a trusted constructor overrun it.
 TEST(ProMPTables, BasisPastTheLimitIsRefused) {
-  EXPECT_THROW(BasisTables(GaussianBasis{kMaxBasisFunctions + 1}), std::length_error);
+  EXPECT_THROW(BasisTables(GaussianBasis{limits::kMaxBasisFunctions + 1}), std::length_error);
   EXPECT_THROW(BasisTables(GaussianBasis{0}), std::length_error);
-  const BasisTables widest(GaussianBasis{kMaxBasisFunctions});
-  EXPECT_EQ(widest.grid().cols(), kMaxBasisFunctions);
+  const BasisTables widest(GaussianBasis{limits::kMaxBasisFunctions});
+  EXPECT_EQ(widest.grid().cols(), limits::kMaxBasisFunctions);
 }
 
 TEST(CovarianceDowndate, MatchesTheDenseFormulaAndIsExactlySymmetric) {

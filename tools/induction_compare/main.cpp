@@ -56,7 +56,7 @@ grammar::Grammar load(const std::string& text) {
 // Deep enough for the longest sentence a bigram chain or a recursion draws in 2000 samples.
 derivation::SampleOptions deep() {
   derivation::SampleOptions o;
-  o.max_depth = derivation::kMaxSampleDepth;
+  o.max_depth = derivation::limits::kMaxSampleDepth;
   return o;
 }
 
@@ -200,7 +200,8 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
-  if (samples < 1 || samples > derivation::kMaxSamples) fail("--samples must be between 1 and 10000");
+  if (samples < 1 || samples > derivation::limits::kMaxSamples)
+    fail("--samples must be between 1 and " + std::to_string(derivation::limits::kMaxSamples));
 
   const std::vector<Learner> learners = {
       {"induce",
