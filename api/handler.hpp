@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/expected.hpp"
 #include "engine/grammar/grammar.hpp"
 #include "engine/primitives/library.hpp"
 
@@ -43,12 +44,14 @@ struct Response {
 };
 
 // Resolves stored grammars and libraries by id or name. The server backs it with the store;
-// the CLI has none (requests then carry their resources inline).
+// the CLI has none (requests then carry their resources inline). A null pointer: there is no such
+// resource; an `unavailable` error: the store cannot say now (a shared store away), so a request
+// naming it is answered 503 + Retry-After rather than a final 422.
 class Catalog {
  public:
   virtual ~Catalog() = default;
-  virtual std::shared_ptr<const grammar::Grammar> grammar(std::string_view id_or_name) const = 0;
-  virtual std::shared_ptr<const primitives::Library> library(std::string_view id_or_name) const = 0;
+  virtual Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view id_or_name) const = 0;
+  virtual Expected<std::shared_ptr<const primitives::Library>> library(std::string_view id_or_name) const = 0;
 };
 
 struct Context {

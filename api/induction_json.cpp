@@ -263,7 +263,11 @@ Expected<InductionRequest> induction_request_from_json(const json& body, const C
   if (body.contains("library")) {
     const auto& l = body["library"];
     if (l.is_string()) {
-      if (context.catalog) request.library = context.catalog->library(l.get<std::string>());
+      if (context.catalog) {
+        auto stored = context.catalog->library(l.get<std::string>());
+        if (!stored) return stored.take_error();  // the store cannot say now: 503, not a final 422
+        request.library = std::move(stored).value();
+      }
       if (!request.library)
         problems.add("/library", "no stored library has the id or name '" + l.get<std::string>() + "'");
     } else if (l.is_object()) {

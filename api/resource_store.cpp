@@ -10,14 +10,17 @@ const char* collection_path(ResourceKind kind) {
   return kind == ResourceKind::grammar ? "/v1/grammars" : "/v1/libraries";
 }
 
-std::shared_ptr<const grammar::Grammar> ResourceStore::grammar(std::string_view id_or_name) const {
-  const auto r = find(ResourceKind::grammar, id_or_name);
-  return r ? r->grammar : nullptr;
+Expected<std::shared_ptr<const grammar::Grammar>> ResourceStore::grammar(std::string_view id_or_name) const {
+  if (const auto r = find(ResourceKind::grammar, id_or_name)) return r->grammar;
+  if (auto reachable = check(); !reachable) return reachable.error();
+  return std::shared_ptr<const grammar::Grammar>();
 }
 
-std::shared_ptr<const primitives::Library> ResourceStore::library(std::string_view id_or_name) const {
-  const auto r = find(ResourceKind::library, id_or_name);
-  return r ? r->library : nullptr;
+Expected<std::shared_ptr<const primitives::Library>> ResourceStore::library(
+    std::string_view id_or_name) const {
+  if (const auto r = find(ResourceKind::library, id_or_name)) return r->library;
+  if (auto reachable = check(); !reachable) return reachable.error();
+  return std::shared_ptr<const primitives::Library>();
 }
 
 std::string MemoryResourceStore::now_rfc3339() {

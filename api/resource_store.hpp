@@ -64,8 +64,9 @@ class ResourceStore : public Catalog {
   virtual Expected<std::optional<std::string>> sequence(std::string_view id) const = 0;
   virtual Expected<bool> remove_sequence(std::string_view id) = 0;
 
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view id_or_name) const override;
-  std::shared_ptr<const primitives::Library> library(std::string_view id_or_name) const override;
+  // find, and when it finds nothing, check: a store that cannot be asked does not know it is absent.
+  Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view id_or_name) const override;
+  Expected<std::shared_ptr<const primitives::Library>> library(std::string_view id_or_name) const override;
 };
 
 // The in-memory index: ids, name aliases, creation order. Thread-safe.

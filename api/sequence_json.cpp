@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -25,6 +26,9 @@ namespace {
 class Reader {
  public:
   std::vector<Problem> problems;
+  // A stored resource the catalog could not look up now: the request is answered 503 unless it has
+  // problems of its own.
+  std::optional<Error> unavailable;
 
   void add(std::string where, std::string message) {
     problems.push_back({std::move(where), std::move(message)});
@@ -73,8 +77,9 @@ std::shared_ptr<const grammar::Grammar> resolve_grammar(const json& j, const Con
                                                         Reader& reader) {
   if (j.is_string()) {
     const std::string text = j.get<std::string>();
-    if (context.catalog)
-      if (auto stored = context.catalog->grammar(text)) return stored;
+    Expected<std::shared_ptr<const grammar::Grammar>> stored = std::shared_ptr<const grammar::Grammar>();
+    if (context.catalog) stored = context.catalog->grammar(text);
+    if (stored && *stored) return *stored;
     // Not a stored grammar: a grammar written inline in the notation has rules ("->").
     if (text.find("->") != std::string::npos || text.find("\xE2\x86\x92") != std::string::npos) {
       auto loaded = load_grammar(text);
@@ -84,7 +89,10 @@ std::shared_ptr<const grammar::Grammar> resolve_grammar(const json& j, const Con
       }
       return std::move(loaded).value();
     }
-    reader.add("/grammar", "no stored grammar has the id or name '" + text + "'");
+    if (!stored)
+      reader.unavailable = stored.take_error();
+    else
+      reader.add("/grammar", "no stored grammar has the id or name '" + text + "'");
     return nullptr;
   }
   if (j.is_object()) {
@@ -103,8 +111,14 @@ std::shared_ptr<const primitives::Library> resolve_library(const json& j, const 
                                                            Reader& reader) {
   if (j.is_string()) {
     const std::string name = j.get<std::string>();
-    if (context.catalog)
-      if (auto stored = context.catalog->library(name)) return stored;
+    if (context.catalog) {
+      auto stored = context.catalog->library(name);
+      if (!stored) {
+        reader.unavailable = stored.take_error();
+        return nullptr;
+      }
+      if (*stored) return *stored;
+    }
     reader.add("/library", "no stored library has the id or name '" + name + "'");
     return nullptr;
   }
@@ -404,6 +418,7 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
   }
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
+  if (reader.unavailable) return std::move(*reader.unavailable);
   return checked_job(std::move(job));
 }
 

@@ -139,11 +139,14 @@ struct Resources {
 };
 
 // The grammar and library: by name from the catalog, else the example compiled in (loaded once).
+// A catalog that cannot say now whether it holds them is not answered with the compiled-in example.
 Expected<Resources> resources(const Context& ctx) {
   if (ctx.catalog) {
     auto g = ctx.catalog->grammar(kExampleName);
+    if (!g) return g.take_error();
     auto l = ctx.catalog->library(kExampleName);
-    if (g && l) return Resources{std::move(g), std::move(l)};
+    if (!l) return l.take_error();
+    if (*g && *l) return Resources{std::move(*g), std::move(*l)};
   }
   static const Expected<Resources> compiled_in = []() -> Expected<Resources> {
     const Error broken{ErrorCode::internal, "the compiled-in tic-tac-toe example does not load", {}};
@@ -287,7 +290,9 @@ TicTacToeMoveReading read_tictactoe_move(const nlohmann::json& body, const Conte
   }
   auto named = resources(ctx);
   if (!named) {
-    reading.problem = problem(503, "Service Unavailable", named.error().message, {}, request_id);
+    reading.problem = named.error().code == ErrorCode::unavailable
+                          ? problem(named.error(), request_id)
+                          : problem(503, "Service Unavailable", named.error().message, {}, request_id);
     return reading;
   }
   const ttt::Stone& stone = *layout.stone(chosen->stone);

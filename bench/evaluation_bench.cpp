@@ -130,8 +130,12 @@ BENCHMARK(BM_SequenceTicTacToe)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->
 class OneCatalog : public api::Catalog {
  public:
   explicit OneCatalog(const TicTacToe& t) : grammar_(t.grammar), library_(t.library) {}
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view) const override { return grammar_; }
-  std::shared_ptr<const primitives::Library> library(std::string_view) const override { return library_; }
+  Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view) const override {
+    return grammar_;
+  }
+  Expected<std::shared_ptr<const primitives::Library>> library(std::string_view) const override {
+    return library_;
+  }
 
  private:
   std::shared_ptr<const grammar::Grammar> grammar_;

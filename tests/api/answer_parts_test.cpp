@@ -105,7 +105,7 @@ TEST(AnswerParts, WeightsAreTheConditionEndpointsForTheSamePointsBitForBit) {
   const json j = solved(body);
   const json& steps = j["sequences"][0]["steps"];
   ASSERT_EQ(steps.size(), 5u);
-  const auto library = catalog().library("tictactoe");
+  const auto library = catalog().library("tictactoe").value();
   json transition = body["transition"];
   std::size_t compared = 0;
   for (const auto& step : steps) {

@@ -116,10 +116,10 @@ TEST(SequenceApi, SameSeedGivesByteIdenticalJson) {
 // The pick-and-place grammar and library stored under the name "pp".
 class PickAndPlaceCatalog : public Catalog {
  public:
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view name) const override {
+  Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view name) const override {
     return name == "pp" ? grammar_ : nullptr;
   }
-  std::shared_ptr<const primitives::Library> library(std::string_view name) const override {
+  Expected<std::shared_ptr<const primitives::Library>> library(std::string_view name) const override {
     return name == "pp" ? library_ : nullptr;
   }
 

@@ -29,10 +29,10 @@ class SmallCatalog final : public api::Catalog {
     MPSEQ_FUZZ_CHECK(loaded.has_value(), "the fixture grammar is refused");
     grammar_ = *loaded;
   }
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view id_or_name) const override {
+  Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view id_or_name) const override {
     return id_or_name == "small" ? grammar_ : nullptr;
   }
-  std::shared_ptr<const primitives::Library> library(std::string_view id_or_name) const override {
+  Expected<std::shared_ptr<const primitives::Library>> library(std::string_view id_or_name) const override {
     return id_or_name == "small" ? fuzz::small_library() : nullptr;
   }
 

@@ -7,7 +7,11 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "api/resource_handlers.hpp"
+#include "api/sequence_handler.hpp"
+#include "api/tictactoe_handlers.hpp"
 #include "server/store/shared_job_queue.hpp"
 #include "store/store_backends.hpp"
 
@@ -204,6 +208,16 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   api::Request removal;
   removal.params["id"] = "never-loaded-here";
   EXPECT_EQ(api::handle_delete(store, ResourceKind::grammar, removal).status, 503);
+  // Nor can a request that names it be told "no stored grammar" (a 422, final to a client).
+  const nlohmann::json naming = {{"grammar", "never-loaded-here"}, {"library", "never-loaded-here"}};
+  const api::Context over_store{&store};
+  const auto sequence = api::handle_sequence(naming, over_store, "r");
+  EXPECT_EQ(sequence.status, 503) << sequence.body;
+  EXPECT_TRUE(retry_after(sequence));
+  const auto move = api::read_tictactoe_move(nlohmann::json{{"board", "X........"}}, over_store, "r");
+  ASSERT_FALSE(move.move) << "not the compiled-in example while the store cannot say whether it holds one";
+  EXPECT_EQ(move.problem.status, 503) << move.problem.body;
+  EXPECT_TRUE(retry_after(move.problem));
   for (int i = 0; i < 20; ++i) EXPECT_FALSE(store.put(grammar_named("new", "n")));  // within the backoff
 
   ASSERT_TRUE(pg->start());
@@ -216,6 +230,10 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   EXPECT_TRUE(store.check());
   EXPECT_EQ(store.count(ResourceKind::grammar), 2u);
   EXPECT_EQ(get("never-loaded-here").status, 404);  // the database is back and knows it is absent
+  const auto absent = api::handle_sequence(naming, over_store, "r");
+  EXPECT_EQ(absent.status, 422) << absent.body;
+  EXPECT_NE(absent.body.find("no stored grammar has the id or name 'never-loaded-here'"), std::string::npos)
+      << absent.body;
 }
 
 }  // namespace

@@ -35,11 +35,11 @@ class ExampleCatalog : public api::Catalog {
     grammar_ = *g;
     library_ = *l;
   }
-  std::shared_ptr<const grammar::Grammar> grammar(std::string_view name) const override {
+  Expected<std::shared_ptr<const grammar::Grammar>> grammar(std::string_view name) const override {
     ++lookups;
     return name == "tictactoe" ? grammar_ : nullptr;
   }
-  std::shared_ptr<const primitives::Library> library(std::string_view name) const override {
+  Expected<std::shared_ptr<const primitives::Library>> library(std::string_view name) const override {
     ++lookups;
     return name == "tictactoe" ? library_ : nullptr;
   }
