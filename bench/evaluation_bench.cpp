@@ -13,6 +13,7 @@
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
 #include "api/library_json.hpp"
+#include "api/resource_handlers.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
 #include "engine/evaluation/evaluate.hpp"
@@ -161,6 +162,30 @@ void BM_SequenceHandlerTicTacToe(benchmark::State& state) {
   state.counters["response_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_SequenceHandlerTicTacToe)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Loading the example library: the parsed JSON in, the library an evaluation reads out (read,
+// validated, and whatever is built for it once). Argument 0: library_from_json from the parsed
+// document, as a request with an inline library or the CLI loads one; 1: the upload from its text
+// as the store keeps it (parse, schema, model, canonical form and id: POST /v1/libraries).
+void BM_LibraryLoadTicTacToe(benchmark::State& state) {
+  const std::string text = testing::tictactoe_example_file("library.json");
+  const nlohmann::json json = nlohmann::json::parse(text);
+  api::Request upload;
+  upload.body = text;
+  upload.content_type = "application/json";
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      auto library = api::library_from_json(json);
+      if (!library) state.SkipWithError(library.error().message.c_str());
+      benchmark::DoNotOptimize(library);
+    } else {
+      auto record = api::prepare_resource(api::ResourceKind::library, upload);
+      if (!record) state.SkipWithError(record.error().message.c_str());
+      benchmark::DoNotOptimize(record);
+    }
+  }
+}
+BENCHMARK(BM_LibraryLoadTicTacToe)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
