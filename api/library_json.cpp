@@ -7,9 +7,11 @@
 #include <utility>
 
 #include "api/json_body.hpp"
+#include "api/resource_handlers.hpp"
 #include "engine/primitives/basis.hpp"
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/dmp.hpp"
+#include "engine/primitives/preparation.hpp"
 #include "engine/primitives/promp.hpp"
 
 namespace mpseq::api {
@@ -436,16 +438,16 @@ json primitive_to_json(const primitives::Primitive& primitive) {
   return json{{"type", std::string(primitive.type())}};
 }
 
-Expected<std::shared_ptr<const primitives::Library>> library_from_json(const json& j) {
+Expected<primitives::Library> library_model_from_json(const json& j) {
   std::vector<Problem> problems;
   if (!j.is_object()) {
     add(problems, "", "a library must be an object {\"name\", \"dims\", \"primitives\"}");
     return invalid_with("invalid library", std::move(problems));
   }
-  auto library = std::make_shared<primitives::Library>();
+  primitives::Library model;
   if (j.contains("name")) {
     if (j["name"].is_string())
-      library->name = j["name"].get<std::string>();
+      model.name = j["name"].get<std::string>();
     else
       add(problems, "/name", "must be a string");
   }
@@ -467,7 +469,7 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const jso
         add(problems, pointer_append("/dims", i),
             "duplicate dimension name \"" + d.get<std::string>() + "\"");
       } else {
-        library->dims.push_back(d.get<std::string>());
+        model.dims.push_back(d.get<std::string>());
       }
     }
   }
@@ -486,17 +488,32 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const jso
         add(problems, pointer, "a primitive needs a non-empty name");
         continue;
       }
-      auto primitive = primitive_from_json(it.value(), library->dims, pointer);
+      auto primitive = primitive_from_json(it.value(), model.dims, pointer);
       if (!primitive) {
         Error e = primitive.take_error();
         for (auto& p : e.problems) problems.push_back(std::move(p));
         continue;
       }
-      library->primitives.emplace(it.key(), std::move(primitive).value());
+      model.primitives.emplace(it.key(), std::move(primitive).value());
     }
   }
   if (!problems.empty()) return invalid_with("invalid library", std::move(problems));
-  return std::shared_ptr<const primitives::Library>(std::move(library));
+  return model;
+}
+
+Expected<std::shared_ptr<const primitives::Library>> library_from_json(const json& j) {
+  auto model = library_model_from_json(j);
+  if (!model) return model.take_error();
+  std::string id = library_content_id(*model);
+  return primitives::prepare(std::move(model).value(), std::move(id));
+}
+
+std::string canonical_library_text(const primitives::Library& library) {
+  return library_to_json(library).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string library_content_id(const primitives::Library& library) {
+  return sha256_hex(canonical_library_text(library));
 }
 
 json library_to_json(const primitives::Library& library) {

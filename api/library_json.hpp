@@ -17,11 +17,18 @@ namespace mpseq::api {
 
 // A validated library: finite numbers, matching sizes, symmetric PSD covariances (by factorisation),
 // a basis primitives::basis_problems allows, non-negative noise, known and unique dimension names, at
-// most primitives::limits::kMaxDims dimensions and kMaxPrimitives primitives.
+// most primitives::limits::kMaxDims dimensions and kMaxPrimitives primitives. The model as read: not
+// prepared, without a content id.
+Expected<primitives::Library> library_model_from_json(const nlohmann::json& json);
+// The same library as loaded: prepared (engine/primitives/preparation.hpp) under its content id.
 Expected<std::shared_ptr<const primitives::Library>> library_from_json(const nlohmann::json& json);
 
 // The canonical form: keys sorted, noise a number when equal for every dimension, else one per dimension.
 nlohmann::json library_to_json(const primitives::Library& library);
+// The canonical form as compact text (what the store keeps), and the library's content id: the
+// SHA-256 (hex) of that text, the id the store keeps the library under.
+std::string canonical_library_text(const primitives::Library& library);
+std::string library_content_id(const primitives::Library& library);
 
 // One primitive (ProMP or DMP) in library form over `dims`; `pointer` locates it in error messages.
 Expected<primitives::PrimitivePtr> primitive_from_json(const nlohmann::json& json,

@@ -16,6 +16,7 @@
 #include "engine/primitives/dmp.hpp"
 #include "engine/primitives/learning.hpp"
 #include "engine/primitives/limits.hpp"
+#include "engine/primitives/preparation.hpp"
 #include "engine/primitives/promp.hpp"
 
 namespace mpseq::api {
@@ -80,7 +81,7 @@ Response handle_condition(const primitives::Library& library, const Request& req
       }
     }
   }
-  int samples = kDefaultTrajectorySamples;
+  int samples = primitives::kDefaultTrajectorySamples;
   if (body.contains("trajectory_samples")) {
     const auto& t = body["trajectory_samples"];
     if (!t.is_number_integer() || t.get<long long>() < 1 ||

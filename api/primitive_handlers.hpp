@@ -7,7 +7,6 @@
 
 namespace mpseq::api {
 
-inline constexpr int kDefaultTrajectorySamples = 50;
 
 // POST /v1/libraries/{id}/primitives/{name}/condition. params["name"] names the primitive; the body
 // is {"points": [{"point": {..}, "phase"?: z, "noise"?: v}], "trajectory_samples"?: N,

@@ -10,6 +10,7 @@
 
 #include "api/grammar_json.hpp"
 #include "api/library_json.hpp"
+#include "engine/primitives/preparation.hpp"
 
 namespace mpseq::api {
 namespace {
@@ -51,11 +52,12 @@ Expected<StoredResource> build_grammar(std::string_view document) {
   return grammar_record(load_grammar(document));
 }
 
+// The library prepared under the record's id (its content id): the canonical form is built once.
 Expected<StoredResource> build_library(const nlohmann::json& json) {
-  auto library = library_from_json(json);
-  if (!library) return library.take_error();
-  auto record = finish(ResourceKind::library, (*library)->name, library_to_json(**library));
-  if (record) record->library = *library;
+  auto model = library_model_from_json(json);
+  if (!model) return model.take_error();
+  auto record = finish(ResourceKind::library, model->name, library_to_json(*model));
+  if (record) record->library = primitives::prepare(std::move(model).value(), record->id);
   return record;
 }
 

@@ -18,6 +18,7 @@
 #include "api/tictactoe_handlers.hpp"
 #include "engine/evaluation/evaluate.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
+#include "engine/primitives/preparation.hpp"
 #include "engine/primitives/promp.hpp"
 #include "tests/support/api/example_catalog.hpp"
 #include "tests/support/evaluation/pick_and_place.hpp"  // the grammar (4) fixture the tests use
@@ -79,10 +80,10 @@ primitives::Point point(std::vector<int> dims, std::vector<double> values) {
 // The paper's pick-and-place task: stones near and far, fields left and right (as tests/support).
 struct TicTacToe {
   std::shared_ptr<const grammar::Grammar> grammar = grammar_of(std::string(testing::kPickAndPlaceGrammar));
-  std::shared_ptr<primitives::Library> library = [] {
-    auto lib = std::make_shared<primitives::Library>();
-    lib->name = "tictactoe";
-    lib->dims = {"x", "y", "z", "gripper"};
+  std::shared_ptr<const primitives::Library> library = [] {
+    primitives::Library model;
+    model.name = "tictactoe";
+    model.dims = {"x", "y", "z", "gripper"};
     const Dim open{1, 1, 0.05, 0, true}, closed{0, 0, 0.05, 0, true};
     auto pick = [&](double x) { return make_promp({{0.3, x, 0.05, 0.05}, {0, 0.3, 0.05, 0.05}, {0.3, 0.02, 0.05, 0.01, false, 0.1}, open}); };
     auto hand = [&](double a, double b) {
@@ -91,14 +92,15 @@ struct TicTacToe {
     auto place = [&](double y) {
       return make_promp({{0.55, 0.5, 0.15, 0.08}, {0.3, y, 0.1, 0.03}, {0.02, 0.02, 0.05, 0.01, false, 0.2}, closed});
     };
-    lib->primitives["pick_near"] = pick(0.45);
-    lib->primitives["pick_far"] = pick(0.70);
-    lib->primitives["close"] = hand(1, 0);
-    lib->primitives["open"] = hand(0, 1);
-    lib->primitives["place_left"] = place(-0.15);
-    lib->primitives["place_right"] = place(-0.30);
-    lib->primitives["home"] = make_promp({{0.5, 0.3, 0.5, 0.01}, {0, 0, 0.5, 0.01}, {0.02, 0.3, 0.5, 0.01}, open});
-    return lib;
+    model.primitives["pick_near"] = pick(0.45);
+    model.primitives["pick_far"] = pick(0.70);
+    model.primitives["close"] = hand(1, 0);
+    model.primitives["open"] = hand(0, 1);
+    model.primitives["place_left"] = place(-0.15);
+    model.primitives["place_right"] = place(-0.30);
+    model.primitives["home"] =
+        make_promp({{0.5, 0.3, 0.5, 0.01}, {0, 0, 0.5, 0.01}, {0.02, 0.3, 0.5, 0.01}, open});
+    return primitives::prepare(std::move(model), "bench tictactoe");  // as a library is loaded
   }();
   evaluation::Request request = [] {
     evaluation::Request r;
@@ -185,7 +187,12 @@ void BM_LibraryLoadTicTacToe(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_LibraryLoadTicTacToe)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_LibraryLoadTicTacToe)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
@@ -251,12 +258,13 @@ BENCHMARK(BM_TicTacToeMoveHandlerLean)
 void BM_SequenceLength(benchmark::State& state) {
   const int steps = static_cast<int>(state.range(0));
   const auto g = grammar_of("S -> step S (0.5) | last (0.5)\n@terminal step keywords=wp\n@terminal last keywords=end\n");
-  auto lib = std::make_shared<primitives::Library>();
-  lib->name = "line";
-  lib->dims = {"x", "y"};
+  primitives::Library model;
+  model.name = "line";
+  model.dims = {"x", "y"};
   const std::vector<Dim> move = {{0, 0.99, 1e4, 0.1, true}, {0, 0, 1.0, 0.0, true}};
-  lib->primitives["step"] = make_promp(move);
-  lib->primitives["last"] = make_promp(move);
+  model.primitives["step"] = make_promp(move);
+  model.primitives["last"] = make_promp(move);
+  const auto lib = primitives::prepare(std::move(model), "bench line");
   evaluation::Request r;
   r.transition = point({0, 1}, {0.0, 0.0});
   std::vector<evaluation::Target> wp;

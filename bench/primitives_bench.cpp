@@ -10,6 +10,7 @@
 #include "engine/primitives/covariance.hpp"
 #include "engine/primitives/dmp.hpp"
 #include "engine/primitives/learning.hpp"
+#include "engine/primitives/preparation.hpp"
 #include "engine/primitives/promp.hpp"
 
 namespace {
@@ -27,7 +28,10 @@ std::shared_ptr<const ProMP> bench_promp(int dims, int n) {
   cov.diagonal().array() += 1e-3;
   Eigen::VectorXd mean(size);
   for (Eigen::Index i = 0; i < size; ++i) mean[i] = rng.normal();
-  return ProMP::create(GaussianBasis{n, 0.7}, dims, mean, cov, Eigen::VectorXd::Constant(dims, 1e-4)).value();
+  // Prepared, as a library primitive is when its library is loaded.
+  return ProMP::create(GaussianBasis{n, 0.7}, dims, mean, cov, Eigen::VectorXd::Constant(dims, 1e-4))
+      .value()
+      ->prepared({kDefaultTrajectorySamples});
 }
 
 Point full_point(int dims, double value) {

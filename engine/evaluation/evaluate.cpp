@@ -204,6 +204,7 @@ Result evaluate_checked(const grammar::Grammar& grammar, const primitives::Libra
   for (auto t : grammar.terminals()) {
     TerminalModel& tm = model.terminals[t];
     tm.primitive = library.find(grammar.terminal(t).primitive);
+    tm.identity = library.key(grammar.terminal(t).primitive);
     for (const auto& keyword : grammar.terminal(t).keywords) {
       const auto found = key_of.find(keyword);
       tm.keys.push_back(found == key_of.end() ? -1 : found->second);

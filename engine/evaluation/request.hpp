@@ -8,6 +8,7 @@
 
 #include "engine/core/clock.hpp"
 #include "engine/primitives/point.hpp"
+#include "engine/primitives/preparation.hpp"
 #include "engine/primitives/primitive.hpp"
 
 namespace mpseq::primitives {
@@ -36,7 +37,7 @@ struct Options {
   std::uint32_t max_depth = 64;            // of the parse tree (the start symbol is depth 1)
   std::uint64_t max_evaluations = 100000;  // symbol evaluations: terminals run plus rules tried
   double deadline_ms = 2000.0;             // wall time for the whole request
-  int trajectory_samples = 50;             // 0: no trajectories in the result
+  int trajectory_samples = primitives::kDefaultTrajectorySamples;  // 0: no trajectories in the result
   std::vector<double> trajectory_phases;   // not empty: trajectories at these phases instead
   bool condition_on_transition = true;     // condition each primitive to start at the transition
 };

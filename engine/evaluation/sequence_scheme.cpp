@@ -59,15 +59,19 @@ Sequence extract(const SequenceSearch& search, const SequenceSearch::Partial& fo
       node.step = static_cast<int>(seq.steps.size());
       seq.terminals.push_back(ev.symbol);
       Step step = record.step.step;
+      const TerminalModel& terminal = model.terminals[ev.symbol];
       if (!step.conditioned) {
-        auto rebuilt = replay(model.terminals[ev.symbol].primitive, record.step.recipe, model.adaptations);
+        auto rebuilt = replay(terminal, record.step.recipe, model.adaptations);
         if (rebuilt) step.conditioned = std::move(rebuilt).value();
       }
       const Options& o = request.options;
       if (step.conditioned && !o.trajectory_phases.empty())
         step.trajectory = step.conditioned->trajectory_at(o.trajectory_phases);
       else if (step.conditioned && o.trajectory_samples > 0)
-        step.trajectory = primitives::trajectory(model.adaptations, step.conditioned, o.trajectory_samples);
+        step.trajectory = primitives::trajectory(
+            model.adaptations,
+            model.adaptations ? identity_of(terminal, record.step.recipe) : primitives::PrimitiveKey{},
+            step.conditioned, o.trajectory_samples);
       seq.steps.push_back(std::move(step));
     }
     seq.tree.push_back(std::move(node));

@@ -4,9 +4,10 @@ namespace mpseq::evaluation {
 
 namespace {
 
-bool condition_on(primitives::AdaptationCache* cache, primitives::PrimitivePtr& current,
-                  const primitives::Point& point, double phase, TerminalRun& run, TerminalOutcome& outcome) {
-  auto next = primitives::condition(cache, current, point, phase);
+bool condition_on(primitives::AdaptationCache* cache, primitives::PrimitiveKey& identity,
+                  primitives::PrimitivePtr& current, const primitives::Point& point, double phase,
+                  TerminalRun& run, TerminalOutcome& outcome) {
+  auto next = primitives::condition(cache, identity, current, point, phase);
   ++outcome.conditionings;
   if (!next) {
     outcome.failure.assertion = Failure::Assertion::condition;
@@ -15,6 +16,7 @@ bool condition_on(primitives::AdaptationCache* cache, primitives::PrimitivePtr& 
     return false;
   }
   current = std::move(next).value();
+  if (cache) identity.condition(point, phase);
   run.recipe.push_back(Conditioning{point, phase});
   return true;
 }
@@ -27,12 +29,14 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   TerminalOutcome outcome;
   run.recipe.clear();
   primitives::PrimitivePtr current = model.primitive;
+  // What `current` is; followed only when there is a cache to ask.
+  primitives::PrimitiveKey identity = cache ? model.identity : primitives::PrimitiveKey{};
 
   // 1. Start where the previous primitive ended, so the sequence has no jump in state space.
   const auto start = state.transition;  // kept alive: state.transition is replaced at the end
   const primitives::Point& transition = *start;
   if (transition.size() > 0) {
-    const primitives::Reach r = primitives::reach(cache, current, transition, 0.0, reach);
+    const primitives::Reach r = primitives::reach(cache, identity, current, transition, 0.0, reach);
     if (!r.reachable) {
       outcome.failure.assertion = Failure::Assertion::reachable_transition;
       outcome.failure.point = transition;
@@ -40,7 +44,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
       return outcome;
     }
     if (request.options.condition_on_transition &&
-        !condition_on(cache, current, transition, 0.0, run, outcome))
+        !condition_on(cache, identity, current, transition, 0.0, run, outcome))
       return outcome;
   }
 
@@ -56,7 +60,8 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
     const auto& list = request.targets[static_cast<std::size_t>(key)];
     const std::uint32_t index = state.targets_consumed(static_cast<std::size_t>(key));
     const Target& target = list.points[index];
-    const primitives::Reach r = primitives::reach(cache, current, target.point, std::nullopt, reach);
+    const primitives::Reach r =
+        primitives::reach(cache, identity, current, target.point, std::nullopt, reach);
     if (!r.reachable) {
       outcome.failure.assertion = Failure::Assertion::reachable_target;
       outcome.failure.key = key;
@@ -65,7 +70,7 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
       outcome.failure.reach = r;
       return outcome;
     }
-    if (!condition_on(cache, current, target.point, r.phase, run, outcome)) {
+    if (!condition_on(cache, identity, current, target.point, r.phase, run, outcome)) {
       outcome.failure.key = key;
       outcome.failure.index = static_cast<int>(index);
       return outcome;
@@ -78,9 +83,9 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   // 3. The first via-point is optional: passed when reachable, else left for a later primitive.
   if (state.viapoints_used < request.viapoints.size()) {
     const Target& via = request.viapoints[state.viapoints_used];
-    const primitives::Reach r = primitives::reach(cache, current, via.point, std::nullopt, reach);
+    const primitives::Reach r = primitives::reach(cache, identity, current, via.point, std::nullopt, reach);
     if (r.reachable) {
-      if (!condition_on(cache, current, via.point, r.phase, run, outcome)) {
+      if (!condition_on(cache, identity, current, via.point, r.phase, run, outcome)) {
         outcome.failure.index = static_cast<int>(state.viapoints_used);
         return outcome;
       }
@@ -103,16 +108,23 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
   return outcome;
 }
 
-Expected<primitives::PrimitivePtr> replay(const primitives::PrimitivePtr& base,
-                                          const std::vector<Conditioning>& recipe,
+Expected<primitives::PrimitivePtr> replay(const TerminalModel& model, const std::vector<Conditioning>& recipe,
                                           primitives::AdaptationCache* cache) {
-  primitives::PrimitivePtr current = base;
+  primitives::PrimitivePtr current = model.primitive;
+  primitives::PrimitiveKey identity = cache ? model.identity : primitives::PrimitiveKey{};
   for (const auto& c : recipe) {
-    auto next = primitives::condition(cache, current, c.point, c.phase);
+    auto next = primitives::condition(cache, identity, current, c.point, c.phase);
     if (!next) return next.take_error();
     current = std::move(next).value();
+    identity.condition(c.point, c.phase);
   }
   return current;
+}
+
+primitives::PrimitiveKey identity_of(const TerminalModel& model, const std::vector<Conditioning>& recipe) {
+  primitives::PrimitiveKey identity = model.identity;
+  for (const auto& c : recipe) identity.condition(c.point, c.phase);
+  return identity;
 }
 
 }  // namespace mpseq::evaluation

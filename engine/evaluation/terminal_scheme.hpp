@@ -22,6 +22,7 @@ namespace mpseq::evaluation {
 // What a request fixes for every terminal: its primitive and which target list each keyword reads.
 struct TerminalModel {
   primitives::PrimitivePtr primitive;
+  primitives::PrimitiveKey identity;  // what `primitive` is, for the adaptation cache
   std::vector<int> keys;  // per keyword: index into Request::targets, or -1 when the request has none
 };
 
@@ -65,8 +66,10 @@ TerminalOutcome run_terminal(const TerminalModel& model, grammar::SymbolId symbo
                              AttributeState& state, TerminalRun& run);
 
 // Rebuilds the conditioned primitive of a step from its recipe (the same operations, so the same bits).
-Expected<primitives::PrimitivePtr> replay(const primitives::PrimitivePtr& base,
-                                          const std::vector<Conditioning>& recipe,
+Expected<primitives::PrimitivePtr> replay(const TerminalModel& model, const std::vector<Conditioning>& recipe,
                                           primitives::AdaptationCache* cache = nullptr);
+
+// What the primitive of `model` conditioned by `recipe` is.
+primitives::PrimitiveKey identity_of(const TerminalModel& model, const std::vector<Conditioning>& recipe);
 
 }  // namespace mpseq::evaluation

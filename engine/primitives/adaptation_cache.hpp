@@ -6,9 +6,10 @@
 // is the very value computed the first time, so an evaluation with the cache gives the bits it
 // gives without; a scene whose points never recur pays a hash and a bounded insertion per step.
 //
-// Entries are keyed by the primitive's identity and the exact bits of the point, phase, options or
-// sample count. An entry watches its primitive without keeping it alive, and answers only while
-// that very primitive lives (a new one at the same address is a miss).
+// Entries are keyed by what the primitive is (primitive_key.hpp: the library's content id, the
+// primitive's name and the conditionings applied to it) and the exact bits of the point, phase,
+// options or sample count, so a library reloaded at a new address, or the same content uploaded
+// twice, meets the answers already kept; an unknown key is never cached.
 // Thread-safe; bounded by bytes (core/bounded_memo.hpp).
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "engine/core/expected.hpp"
 #include "engine/primitives/point.hpp"
 #include "engine/primitives/primitive.hpp"
+#include "engine/primitives/primitive_key.hpp"
 
 namespace mpseq::primitives {
 
@@ -29,12 +31,13 @@ class AdaptationCache {
   AdaptationCache(const AdaptationCache&) = delete;
   AdaptationCache& operator=(const AdaptationCache&) = delete;
 
-  // What a->reach(p, phase, options), a->condition(p, phase) and a->trajectory(samples) answer.
-  // A failed conditioning is not kept.
-  Reach reach(const PrimitivePtr& a, const Point& p, std::optional<double> phase,
+  // What a->reach(p, phase, options), a->condition(p, phase) and a->trajectory(samples) answer,
+  // `key` being what `a` is (known). A failed conditioning is not kept.
+  Reach reach(const PrimitiveKey& key, const PrimitivePtr& a, const Point& p, std::optional<double> phase,
               const ReachOptions& options);
-  Expected<PrimitivePtr> condition(const PrimitivePtr& a, const Point& p, double phase);
-  Trajectory trajectory(const PrimitivePtr& a, int samples);
+  Expected<PrimitivePtr> condition(const PrimitiveKey& key, const PrimitivePtr& a, const Point& p,
+                                   double phase);
+  Trajectory trajectory(const PrimitiveKey& key, const PrimitivePtr& a, int samples);
 
   MemoStats stats() const;
   std::size_t capacity_bytes() const;
@@ -44,17 +47,18 @@ class AdaptationCache {
   std::unique_ptr<BoundedMemo<Entry>> memo_;
 };
 
-// Through the cache when there is one, else straight to the primitive.
-inline Reach reach(AdaptationCache* cache, const PrimitivePtr& a, const Point& p, std::optional<double> phase,
-                   const ReachOptions& options) {
-  return cache ? cache->reach(a, p, phase, options) : a->reach(p, phase, options);
+// Through the cache when there is one and the key is known, else straight to the primitive.
+inline Reach reach(AdaptationCache* cache, const PrimitiveKey& key, const PrimitivePtr& a, const Point& p,
+                   std::optional<double> phase, const ReachOptions& options) {
+  return cache && key.known() ? cache->reach(key, a, p, phase, options) : a->reach(p, phase, options);
 }
-inline Expected<PrimitivePtr> condition(AdaptationCache* cache, const PrimitivePtr& a, const Point& p,
-                                        double phase) {
-  return cache ? cache->condition(a, p, phase) : a->condition(p, phase);
+inline Expected<PrimitivePtr> condition(AdaptationCache* cache, const PrimitiveKey& key,
+                                        const PrimitivePtr& a, const Point& p, double phase) {
+  return cache && key.known() ? cache->condition(key, a, p, phase) : a->condition(p, phase);
 }
-inline Trajectory trajectory(AdaptationCache* cache, const PrimitivePtr& a, int samples) {
-  return cache ? cache->trajectory(a, samples) : a->trajectory(samples);
+inline Trajectory trajectory(AdaptationCache* cache, const PrimitiveKey& key, const PrimitivePtr& a,
+                             int samples) {
+  return cache && key.known() ? cache->trajectory(key, a, samples) : a->trajectory(samples);
 }
 
 }  // namespace mpseq::primitives

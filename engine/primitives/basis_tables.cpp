@@ -8,11 +8,7 @@
 
 namespace mpseq::primitives {
 
-namespace {
-constexpr std::size_t kMaxCachedSampleCounts = 8;
-constexpr long long kMaxCachedEntries = 1 << 20;  // 8 MB per table at most
-
-Eigen::MatrixXd evenly_spaced_matrix(const GaussianBasis& basis, int samples) {
+Eigen::MatrixXd evenly_spaced_activations(const GaussianBasis& basis, int samples) {
   Eigen::MatrixXd m(samples, basis.n);
   Eigen::VectorXd row(basis.n);
   for (int s = 0; s < samples; ++s) {
@@ -21,7 +17,6 @@ Eigen::MatrixXd evenly_spaced_matrix(const GaussianBasis& basis, int samples) {
   }
   return m;
 }
-}  // namespace
 
 namespace {
 // Every ProMP and DMP is built on tables, and their activations at one phase live in a fixed
@@ -34,22 +29,30 @@ GaussianBasis checked(GaussianBasis basis) {
 }
 }  // namespace
 
-BasisTables::BasisTables(GaussianBasis basis)
-    : basis_(checked(basis)), grid_(evenly_spaced_matrix(basis_, kPhaseGridPoints)) {}
+BasisTables::BasisTables(GaussianBasis basis, const std::vector<int>& sample_counts)
+    : basis_(checked(basis)), grid_(evenly_spaced_activations(basis_, kPhaseGridPoints)) {
+  for (int samples : sample_counts)
+    if (samples >= 1 && !table(samples))
+      spaced_.emplace_back(samples, evenly_spaced_activations(basis_, samples));
+}
 
-std::shared_ptr<const Eigen::MatrixXd> BasisTables::evenly_spaced(int samples) const {
-  if (samples == kPhaseGridPoints) return std::shared_ptr<const Eigen::MatrixXd>(std::shared_ptr<void>(), &grid_);
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [count, table] : spaced_)
-      if (count == samples) return table;
-  }
-  auto table = std::make_shared<const Eigen::MatrixXd>(evenly_spaced_matrix(basis_, samples));
-  if (static_cast<long long>(samples) * basis_.n <= kMaxCachedEntries) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (spaced_.size() < kMaxCachedSampleCounts) spaced_.emplace_back(samples, table);
-  }
-  return table;
+const Eigen::MatrixXd* BasisTables::table(int samples) const {
+  if (samples == kPhaseGridPoints) return &grid_;
+  for (const auto& [count, spaced] : spaced_)
+    if (count == samples) return &spaced;
+  return nullptr;
+}
+
+const Eigen::MatrixXd& BasisTables::evenly_spaced(int samples, Eigen::MatrixXd& scratch) const {
+  if (const Eigen::MatrixXd* built = table(samples)) return *built;
+  scratch = evenly_spaced_activations(basis_, samples);
+  return scratch;
+}
+
+std::vector<int> BasisTables::sample_counts() const {
+  std::vector<int> counts;
+  for (const auto& [count, spaced] : spaced_) counts.push_back(count);
+  return counts;
 }
 
 void BasisTables::activations(double z, Eigen::Ref<Eigen::VectorXd> out) const {

@@ -73,6 +73,24 @@ Expected<std::shared_ptr<const ProMP>> ProMP::create(GaussianBasis basis, int di
   return std::make_shared<const ProMP>(basis, dims, std::move(mean), std::move(sym), std::move(noise));
 }
 
+std::shared_ptr<const ProMP> ProMP::prepared(const std::vector<int>& sample_counts) const {
+  auto tables = std::make_shared<const BasisTables>(basis_, sample_counts);
+  // The start update as condition_promp computes it on a full point at phase 0 (the values do not
+  // enter the covariance), on tables of the same basis (the same activations).
+  std::vector<int> all(static_cast<std::size_t>(dims_));
+  for (int i = 0; i < dims_; ++i) all[static_cast<std::size_t>(i)] = i;
+  Point full;
+  full.dims = all;
+  full.values = Eigen::VectorXd::Zero(dims_);
+  Activations phi(basis_.n);
+  tables->activations(0.0, phi);
+  CovarianceUpdate start = covariance_update(full, phi);
+  if (start.conditioned)
+    start.conditioned = std::make_shared<const WeightCovariance>(start.conditioned->matrix(), *tables, dims_);
+  auto cov = std::make_shared<const WeightCovariance>(cov_->matrix(), *tables, dims_, std::move(start));
+  return std::make_shared<const ProMP>(std::move(tables), dims_, mean_, std::move(cov), noise_);
+}
+
 Gaussian ProMP::marginal(const std::vector<int>& given, double phase) const {
   return marginal(given, phase, false);
 }
@@ -106,13 +124,14 @@ void ProMP::marginal_into(const std::vector<int>& given, const Activations& phi,
 
 Reach ProMP::best_on_grid(const Point& p, const ReachOptions& options) const {
   // Means and (co)variances of the given dimensions at all grid phases as a few (grid x n) products;
-  // the variances come from the covariance's cached table.
+  // the variances come from the covariance's table when it was built with one.
   const int n = basis_.n;
   const Eigen::MatrixXd& grid = tables_->grid();
   const Eigen::Index m = static_cast<Eigen::Index>(p.size());
   const bool diagonal_only = options.metric == Metric::per_dimension;
   Eigen::MatrixXd means(grid.rows(), m);
-  const auto grid_variances = cov_->variances(*tables_, kPhaseGridPoints, dims_);
+  Eigen::MatrixXd scratch;
+  const Eigen::MatrixXd& grid_variances = cov_->variances(*tables_, kPhaseGridPoints, dims_, scratch);
   for (Eigen::Index j = 0; j < m; ++j)
     combine_columns(grid, 0, mean_.segment(static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(j)]) * n, n),
                     means.col(j));
@@ -133,7 +152,7 @@ Reach ProMP::best_on_grid(const Point& p, const ReachOptions& options) const {
       offer(per_dimension_reach(p, options.k_sigma,
                                 [&](Eigen::Index j) {
                                   const int dj = p.dims[static_cast<std::size_t>(j)];
-                                  return std::pair{means(i, j), (*grid_variances)(i, dj) + noise_[dj]};
+                                  return std::pair{means(i, j), grid_variances(i, dj) + noise_[dj]};
                                 }),
             i);
     return best;
@@ -149,7 +168,7 @@ Reach ProMP::best_on_grid(const Point& p, const ReachOptions& options) const {
         const Eigen::Index ok = static_cast<Eigen::Index>(p.dims[static_cast<std::size_t>(k)]) * n;
         g.cov(j, k) = g.cov(k, j) = bilinear_form(grid.data() + i, grid.rows(), cov().block(oj, ok, n, n));
       }
-      g.cov(j, j) = (*grid_variances)(i, dj) + noise_[dj];
+      g.cov(j, j) = grid_variances(i, dj) + noise_[dj];
     }
     offer(distance_from(p, g.mean, g.cov, options), i);
   }
@@ -290,11 +309,12 @@ Expected<std::shared_ptr<const ProMP>> ProMP::condition_promp(const Point& p, do
   tables_->activations(phase, phi);
 
   // A full point at phase 0 with the primitive's own noise (how an evaluation starts every step)
-  // changes the covariance the same way every time: computed once, kept with the covariance.
+  // changes the covariance the same way every time: a prepared primitive carries that update.
   const bool start = phase == 0.0 && !p.noise && m == dims_;  // valid points list dims ascending
+  const CovarianceUpdate* prepared = start ? cov_->start_update() : nullptr;
   CovarianceUpdate general;
-  if (!start) general = covariance_update(p, phi);
-  const CovarianceUpdate& update = start ? cov_->start_update([&] { return covariance_update(p, phi); }) : general;
+  if (!prepared) general = covariance_update(p, phi);
+  const CovarianceUpdate& update = prepared ? *prepared : general;
   if (!update.conditioned)
     return Error{ErrorCode::internal, "conditioning: the innovation covariance is not positive definite", {}};
 
@@ -325,15 +345,15 @@ Trajectory ProMP::trajectory(int samples) const {
   t.mean.resize(samples, dims_);
   t.std.resize(samples, dims_);
   const int n = basis_.n;
-  const auto table = tables_->evenly_spaced(samples);
-  const Eigen::MatrixXd& phi = *table;
+  Eigen::MatrixXd phi_scratch, var_scratch;  // for a sample count the tables were not built with
+  const Eigen::MatrixXd& phi = tables_->evenly_spaced(samples, phi_scratch);
   t.phase = evenly_spaced_phases(samples);
   // Per dimension: the means Phi mu_i and the variances diag(Phi Sigma_ii Phi^T), as products.
-  const auto var = cov_->variances(*tables_, samples, dims_);
+  const Eigen::MatrixXd& var = cov_->variances(*tables_, samples, dims_, var_scratch);
   for (int i = 0; i < dims_; ++i) {
     const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
     combine_columns(phi, 0, mean_.segment(offset, n), t.mean.col(i));
-    t.std.col(i) = ((var->col(i).array() + noise_[i]).max(0.0)).sqrt();
+    t.std.col(i) = ((var.col(i).array() + noise_[i]).max(0.0)).sqrt();
   }
   return t;
 }
@@ -363,9 +383,11 @@ Eigen::MatrixXd ProMP::sample(std::uint64_t seed, int samples) const {
   Random rng(seed);
   const Eigen::VectorXd w = draw_gaussian(mean_, cov(), rng);
   const int n = basis_.n;
-  const auto table = tables_->evenly_spaced(samples);
+  Eigen::MatrixXd scratch;
+  const Eigen::MatrixXd& table = tables_->evenly_spaced(samples, scratch);
   Eigen::MatrixXd out(samples, dims_);
-  for (int i = 0; i < dims_; ++i) out.col(i).noalias() = *table * w.segment(static_cast<Eigen::Index>(i) * n, n);
+  for (int i = 0; i < dims_; ++i)
+    out.col(i).noalias() = table * w.segment(static_cast<Eigen::Index>(i) * n, n);
   return out;
 }
 

@@ -33,6 +33,12 @@ class ProMP final : public Primitive {
   // Weights drawn from N(mean, cov) through a Cholesky factor, then Phi w at each phase.
   Eigen::MatrixXd sample(std::uint64_t seed, int samples) const override;
 
+  // The same primitive built with its derived data (preparation.hpp): basis tables at the grid and
+  // `sample_counts`, its covariance's variances there, and the start update (a full point at phase
+  // 0 with its own noise) with the variances of the covariance it leads to. Every answer has the
+  // bits of this primitive's; only the work moves here.
+  std::shared_ptr<const ProMP> prepared(const std::vector<int>& sample_counts) const;
+
   // The same conditioning with the concrete type, for callers that chain many updates.
   Expected<std::shared_ptr<const ProMP>> condition_promp(const Point& p, double phase) const;
   // Mean and covariance (noise included) of the given dimensions only, in the point's order.

@@ -1,31 +1,41 @@
 #include "engine/primitives/weight_covariance.hpp"
 
 #include "engine/primitives/quadratic_forms.hpp"
+#include "engine/primitives/reach_search.hpp"
 
 namespace mpseq::primitives {
 
-namespace {
-constexpr std::size_t kMaxCachedVarianceTables = 4;  // grid, the usual trajectory count, a spare or two
-}  // namespace
+void variances_of(const Eigen::MatrixXd& sigma, const Eigen::MatrixXd& phi, int dims, Eigen::MatrixXd& out) {
+  const Eigen::Index n = phi.cols();
+  out.resize(phi.rows(), dims);
+  for (int i = 0; i < dims; ++i) quadratic_forms(phi, sigma.block(i * n, i * n, n, n), out.col(i));
+}
 
-std::shared_ptr<const Eigen::MatrixXd> WeightCovariance::variances(const BasisTables& tables, int samples,
-                                                                   int dims) const {
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [count, table] : variances_)
-      if (count == samples) return table;
+WeightCovariance::WeightCovariance(Eigen::MatrixXd matrix, const BasisTables& tables, int dims)
+    : matrix_(std::move(matrix)) {
+  std::vector<int> counts = tables.sample_counts();
+  counts.insert(counts.begin(), kPhaseGridPoints);
+  for (int samples : counts) {
+    Eigen::MatrixXd table;
+    variances_of(matrix_, *tables.table(samples), dims, table);
+    variances_.emplace_back(samples, std::move(table));
   }
-  const auto phi = tables.evenly_spaced(samples);
-  const Eigen::Index n = phi->cols();
-  auto out = std::make_shared<Eigen::MatrixXd>(phi->rows(), dims);
-  for (int i = 0; i < dims; ++i)
-    quadratic_forms(*phi, matrix_.block(i * n, i * n, n, n), out->col(i));
-  std::shared_ptr<const Eigen::MatrixXd> table = std::move(out);
-  const std::lock_guard<std::mutex> lock(mutex_);
-  for (const auto& [count, existing] : variances_)  // another thread was quicker: keep one copy
-    if (count == samples) return existing;
-  if (variances_.size() < kMaxCachedVarianceTables) variances_.emplace_back(samples, table);
-  return table;
+}
+
+WeightCovariance::WeightCovariance(Eigen::MatrixXd matrix, const BasisTables& tables, int dims,
+                                   CovarianceUpdate start)
+    : WeightCovariance(std::move(matrix), tables, dims) {
+  has_start_ = true;
+  start_ = std::move(start);
+}
+
+const Eigen::MatrixXd& WeightCovariance::variances(const BasisTables& tables, int samples, int dims,
+                                                   Eigen::MatrixXd& scratch) const {
+  for (const auto& [count, table] : variances_)
+    if (count == samples) return table;
+  Eigen::MatrixXd phi_scratch;
+  variances_of(matrix_, tables.evenly_spaced(samples, phi_scratch), dims, scratch);
+  return scratch;
 }
 
 }  // namespace mpseq::primitives

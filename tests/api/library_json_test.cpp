@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include "api/library_json.hpp"
+#include "api/resource_handlers.hpp"
+#include "engine/primitives/adaptation_cache.hpp"
 #include "engine/primitives/promp.hpp"
 #include "tests/support/primitives/reaching_demonstrations.hpp"
 
@@ -230,6 +232,61 @@ TEST(DMP, RoundTripsThroughLibraryJson) {
   e = primitive_from_json(bad, {"x", "y"}, "/primitives/reach");
   ASSERT_FALSE(e.has_value());
   EXPECT_EQ(e.error().problems.at(0).where, "/primitives/reach/gains/stiffness");
+}
+
+// A library as loaded is prepared under its content id: the SHA-256 of its canonical text, the id
+// the store keeps an upload of it under. The same content gives the same id however it is written
+// (here a covariance given unsymmetrised, which the model symmetrises); other content another.
+TEST(LibraryJson, ALoadedLibraryCarriesTheStoresContentId) {
+  auto lib = library_from_json(small_library());
+  ASSERT_TRUE(lib.has_value()) << lib.error().message;
+  EXPECT_EQ((*lib)->content_id, sha256_hex(library_to_json(**lib).dump()));
+  EXPECT_EQ((*lib)->content_id, library_content_id(**lib));
+  Request upload;
+  upload.body = small_library().dump(2);
+  auto record = prepare_resource(ResourceKind::library, upload);
+  ASSERT_TRUE(record.has_value()) << record.error().message;
+  EXPECT_EQ(record->id, (*lib)->content_id);
+  EXPECT_EQ(record->library->content_id, record->id);
+
+  json written_otherwise = small_library();
+  written_otherwise["primitives"]["reach"]["cov"][0][1] = 0.4;
+  written_otherwise["primitives"]["reach"]["cov"][1][0] = 0.6;
+  auto same = library_from_json(written_otherwise);
+  ASSERT_TRUE(same.has_value()) << same.error().message;
+  EXPECT_EQ((*same)->content_id, (*lib)->content_id);
+  json other = small_library();
+  other["primitives"]["reach"]["mean"][0] = 0.5;
+  auto different = library_from_json(other);
+  ASSERT_TRUE(different.has_value());
+  EXPECT_NE((*different)->content_id, (*lib)->content_id);
+}
+
+// A library loaded again (a new object) is the same library to the adaptation cache: it meets
+// the answers the first load left, and they are its own primitive's answers.
+TEST(LibraryJson, AReloadedLibraryMeetsItsAdaptations) {
+  primitives::AdaptationCache cache(1 << 20);
+  primitives::Point p;
+  p.dims = {0, 1};
+  p.values = Eigen::Vector2d(0.5, 2.5);
+  auto first = library_from_json(small_library());
+  ASSERT_TRUE(first.has_value());
+  auto conditioned = cache.condition((*first)->key("reach"), (*first)->find("reach"), p, 0.5);
+  ASSERT_TRUE(conditioned.has_value());
+  first = Error::invalid("dropped");
+  auto reloaded = library_from_json(small_library());
+  ASSERT_TRUE(reloaded.has_value());
+  const auto before = cache.stats();
+  auto again = cache.condition((*reloaded)->key("reach"), (*reloaded)->find("reach"), p, 0.5);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(cache.stats().hits, before.hits + 1);
+  const auto direct = (*reloaded)->find("reach")->condition(p, 0.5);
+  ASSERT_TRUE(direct.has_value());
+  const auto* a = dynamic_cast<const primitives::ProMP*>(again->get());
+  const auto* b = dynamic_cast<const primitives::ProMP*>(direct->get());
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->mean(), b->mean());
+  EXPECT_EQ(a->cov(), b->cov());
 }
 
 }  // namespace

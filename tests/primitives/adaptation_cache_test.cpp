@@ -1,6 +1,7 @@
 // The adaptation cache answers what the primitive itself answers, bit for bit; it tells apart every
-// input (point, dimensions, noise, phase, options, sample count, primitive); it never answers for a
-// primitive that died; it stays within its capacity; and threads share it safely.
+// input (point, dimensions, noise, phase, options, sample count, primitive, library content); it
+// keys by what a primitive is, not where it lives (equal content shares, a reload hits, an address
+// reused by another primitive does not); it stays within its capacity; and threads share it safely.
 #include "engine/primitives/adaptation_cache.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/primitives/preparation.hpp"
 #include "primitives/fixtures.hpp"
 
 namespace mpseq::primitives {
@@ -39,10 +41,17 @@ void expect_same_promp(const PrimitivePtr& a, const PrimitivePtr& b) {
   EXPECT_EQ(x->cov(), y->cov());
 }
 
+PrimitiveKey conditioned(PrimitiveKey key, const Point& p, double phase) {
+  key.condition(p, phase);
+  return key;
+}
+
 class AdaptationCacheTest : public ::testing::Test {
  protected:
   Random rng{7};
-  PrimitivePtr promp = random_promp(rng, 3, 6);
+  std::shared_ptr<const ProMP> source = random_promp(rng, 3, 6);
+  PrimitivePtr promp = source;
+  PrimitiveKey key{"library-a", "reach"};
   Point target = make_point({0, 2}, {0.3, -0.2});
   ReachOptions options{2.0, Metric::per_dimension};
 };
@@ -50,14 +59,15 @@ class AdaptationCacheTest : public ::testing::Test {
 TEST_F(AdaptationCacheTest, AnswersWhatThePrimitiveAnswers) {
   AdaptationCache cache(64 << 20);
   for (int round = 0; round < 2; ++round) {
-    expect_same_reach(cache.reach(promp, target, std::nullopt, options),
+    expect_same_reach(cache.reach(key, promp, target, std::nullopt, options),
                       promp->reach(target, std::nullopt, options));
-    expect_same_reach(cache.reach(promp, target, 0.4, options), promp->reach(target, 0.4, options));
-    auto cached = cache.condition(promp, target, 0.4);
+    expect_same_reach(cache.reach(key, promp, target, 0.4, options), promp->reach(target, 0.4, options));
+    auto cached = cache.condition(key, promp, target, 0.4);
     auto direct = promp->condition(target, 0.4);
     ASSERT_TRUE(cached && direct);
     expect_same_promp(*cached, *direct);
-    expect_same_trajectory(cache.trajectory(*cached, 20), (*direct)->trajectory(20));
+    expect_same_trajectory(cache.trajectory(conditioned(key, target, 0.4), *cached, 20),
+                           (*direct)->trajectory(20));
   }
   const auto s = cache.stats();
   EXPECT_EQ(s.misses, 4u);  // reach twice, condition, trajectory: computed in the first round only
@@ -68,13 +78,14 @@ TEST_F(AdaptationCacheTest, AnswersWhatThePrimitiveAnswers) {
 
 TEST_F(AdaptationCacheTest, AHitIsTheVeryPrimitiveConditionedBefore) {
   AdaptationCache cache(64 << 20);
-  auto first = cache.condition(promp, target, 0.4);
-  auto second = cache.condition(promp, target, 0.4);
+  auto first = cache.condition(key, promp, target, 0.4);
+  auto second = cache.condition(key, promp, target, 0.4);
   ASSERT_TRUE(first && second);
   EXPECT_EQ(first->get(), second->get());
   // ... so a chain of conditionings hits at every link.
-  auto a = cache.condition(*first, make_point({1}, {0.1}), 0.9);
-  auto b = cache.condition(*second, make_point({1}, {0.1}), 0.9);
+  const PrimitiveKey link = conditioned(key, target, 0.4);
+  auto a = cache.condition(link, *first, make_point({1}, {0.1}), 0.9);
+  auto b = cache.condition(link, *second, make_point({1}, {0.1}), 0.9);
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a->get(), b->get());
 }
@@ -93,17 +104,25 @@ TEST_F(AdaptationCacheTest, EveryInputIsPartOfTheKey) {
                                      make_point({0, 2}, {0.0, -0.2})};
   const std::vector<ReachOptions> all_options = {
       options, {2.5, Metric::per_dimension}, {2.0, Metric::mahalanobis}};
+  // The same primitive under another name, the other one in another library, and a primitive
+  // conditioned once (its key one conditioning longer).
+  const PrimitivePtr once = *promp->condition(target, 0.25);
+  const std::vector<std::pair<PrimitiveKey, PrimitivePtr>> asked_about = {
+      {key, promp},
+      {PrimitiveKey("library-a", "reach2"), promp},
+      {PrimitiveKey("library-b", "reach"), other},
+      {conditioned(key, target, 0.25), once}};
   std::size_t asked = 0;
-  for (const auto& a : {promp, other})
+  for (const auto& [k, a] : asked_about)
     for (const auto& p : points) {
       for (const auto& o : all_options)
         for (std::optional<double> phase :
              {std::optional<double>{}, std::optional<double>{0.0}, std::optional<double>{0.5}}) {
-          expect_same_reach(cache.reach(a, p, phase, o), a->reach(p, phase, o));
+          expect_same_reach(cache.reach(k, a, p, phase, o), a->reach(p, phase, o));
           ++asked;
         }
       for (double phase : {0.25, 0.75}) {
-        auto cached = cache.condition(a, p, phase);
+        auto cached = cache.condition(k, a, p, phase);
         auto direct = a->condition(p, phase);
         ASSERT_TRUE(cached && direct);
         expect_same_promp(*cached, *direct);
@@ -111,7 +130,7 @@ TEST_F(AdaptationCacheTest, EveryInputIsPartOfTheKey) {
       }
     }
   for (int samples : {10, 11}) {
-    expect_same_trajectory(cache.trajectory(promp, samples), promp->trajectory(samples));
+    expect_same_trajectory(cache.trajectory(key, promp, samples), promp->trajectory(samples));
     ++asked;
   }
   const auto s = cache.stats();
@@ -126,12 +145,96 @@ TEST_F(AdaptationCacheTest, AFailedConditioningIsReportedAndNotKept) {
   auto direct = promp->condition(outside, 0.5);
   ASSERT_FALSE(direct);
   for (int round = 0; round < 2; ++round) {
-    auto cached = cache.condition(promp, outside, 0.5);
+    auto cached = cache.condition(key, promp, outside, 0.5);
     ASSERT_FALSE(cached);
     EXPECT_EQ(cached.error().message, direct.error().message);
   }
   EXPECT_EQ(cache.stats().entries, 0u);
   EXPECT_EQ(cache.stats().misses, 2u);
+}
+
+// Two libraries loaded from the same content (their own objects, their own addresses) are one
+// library to the cache: the second meets the first one's answers, and they are its own answers.
+TEST_F(AdaptationCacheTest, TwoLibrariesWithTheSameContentShareEntries) {
+  const auto load = [&] {
+    Library model;
+    model.name = "same";
+    model.dims = {"x", "y", "z"};
+    model.primitives["reach"] = promp;
+    return prepare(std::move(model), "content-1");
+  };
+  const auto first = load(), second = load();
+  ASSERT_NE(first->find("reach").get(), second->find("reach").get());
+  AdaptationCache cache(64 << 20);
+  auto a = cache.condition(first->key("reach"), first->find("reach"), target, 0.4);
+  const auto before = cache.stats();
+  auto b = cache.condition(second->key("reach"), second->find("reach"), target, 0.4);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(cache.stats().hits, before.hits + 1);
+  EXPECT_EQ(a->get(), b->get());
+  expect_same_promp(*b, *second->find("reach")->condition(target, 0.4));
+}
+
+// The same primitive name in libraries of different content never shares an answer, even when
+// the libraries are built one after the other in the same memory.
+TEST_F(AdaptationCacheTest, DifferentContentNeverCollides) {
+  AdaptationCache cache(64 << 20);
+  for (int i = 0; i < 20; ++i) {
+    Random r(100 + static_cast<std::uint64_t>(i));
+    Library model;
+    model.dims = {"x", "y", "z"};
+    model.primitives["reach"] = random_promp(r, 3, 6);
+    const auto library = prepare(std::move(model), "content-" + std::to_string(i));
+    const PrimitivePtr p = library->find("reach");
+    expect_same_reach(cache.reach(library->key("reach"), p, target, std::nullopt, options),
+                      p->reach(target, std::nullopt, options));
+    auto cached = cache.condition(library->key("reach"), p, target, 0.4);
+    ASSERT_TRUE(cached);
+    expect_same_promp(*cached, *p->condition(target, 0.4));
+  }
+  EXPECT_EQ(cache.stats().hits, 0u);
+}
+
+// A library dropped and loaded again (a new object, wherever the allocator puts it) meets the
+// answers its first load left, and they are the reloaded primitive's own.
+TEST_F(AdaptationCacheTest, AReloadedLibraryAtANewAddressStillHits) {
+  AdaptationCache cache(64 << 20);
+  const auto load = [&] {
+    Library model;
+    model.dims = {"x", "y", "z"};
+    model.primitives["reach"] =
+        ProMP::create(source->basis(), 3, source->mean(), source->cov(), source->noise()).value();
+    return prepare(std::move(model), "content-reloaded");
+  };
+  auto library = load();
+  const Reach first =
+      cache.reach(library->key("reach"), library->find("reach"), target, std::nullopt, options);
+  const std::weak_ptr<const Library> gone = library;
+  library.reset();
+  ASSERT_TRUE(gone.expired());
+  const auto reloaded = load();
+  const auto before = cache.stats();
+  const Reach again =
+      cache.reach(reloaded->key("reach"), reloaded->find("reach"), target, std::nullopt, options);
+  EXPECT_EQ(cache.stats().hits, before.hits + 1);
+  expect_same_reach(again, first);
+  expect_same_reach(again, reloaded->find("reach")->reach(target, std::nullopt, options));
+}
+
+// A library without a content id has no key: the cache is never asked about it.
+TEST_F(AdaptationCacheTest, AnUnknownKeyGoesStraightToThePrimitive) {
+  AdaptationCache cache(64 << 20);
+  Library model;
+  model.primitives["reach"] = promp;
+  EXPECT_FALSE(model.key("reach").known());
+  for (int round = 0; round < 2; ++round) {
+    expect_same_reach(reach(&cache, model.key("reach"), promp, target, std::nullopt, options),
+                      promp->reach(target, std::nullopt, options));
+    auto c = condition(&cache, model.key("reach"), promp, target, 0.4);
+    ASSERT_TRUE(c);
+    expect_same_trajectory(trajectory(&cache, model.key("reach"), *c, 20), (*c)->trajectory(20));
+  }
+  EXPECT_EQ(cache.stats().hits + cache.stats().misses, 0u);
 }
 
 // A primitive whose reach answers the distance it was made with.
@@ -157,11 +260,11 @@ class FixedReach final : public Primitive {
   double distance_;
 };
 
-// An entry watches its primitive: once that dies, a primitive made at its address must get its own
-// answer, and the dead one is not kept alive by the cache. Both are built in the same storage (with
-// a deleter that only destroys), so the address is reused whatever the allocator does: glibc would
-// hand a freed block straight back, but ASan quarantines it.
-TEST_F(AdaptationCacheTest, AnEntryNeverAnswersForANewPrimitiveAtTheSameAddress) {
+// The address decides nothing: a primitive of other content made where a dead one lived gets its
+// own answer, and a reach answer does not keep its primitive alive. Both are built in the same
+// storage (with a deleter that only destroys), so the address is reused whatever the allocator
+// does: glibc would hand a freed block straight back, but ASan quarantines it.
+TEST_F(AdaptationCacheTest, ANewPrimitiveAtADeadOnesAddressGetsItsOwnAnswer) {
   AdaptationCache cache(64 << 20);
   const Point p = make_point({0}, {0.0});
   alignas(FixedReach) unsigned char storage[sizeof(FixedReach)];
@@ -169,12 +272,17 @@ TEST_F(AdaptationCacheTest, AnEntryNeverAnswersForANewPrimitiveAtTheSameAddress)
   for (int i = 0; i < 20; ++i) {
     PrimitivePtr first(new (storage) FixedReach(1.0 + i), destroy);
     const std::weak_ptr<const Primitive> watch = first;
-    EXPECT_EQ(cache.reach(first, p, 0.5, options).distance, 1.0 + i);
+    EXPECT_EQ(
+        cache.reach(PrimitiveKey("first-" + std::to_string(i), "fixed"), first, p, 0.5, options).distance,
+        1.0 + i);
     first.reset();
     EXPECT_TRUE(watch.expired()) << "the cache kept a primitive alive";
     const PrimitivePtr second(new (storage) FixedReach(100.0 + i), destroy);
     ASSERT_EQ(static_cast<const void*>(second.get()), static_cast<const void*>(storage));
-    EXPECT_EQ(cache.reach(second, p, 0.5, options).distance, 100.0 + i) << "answered for the dead primitive";
+    EXPECT_EQ(
+        cache.reach(PrimitiveKey("second-" + std::to_string(i), "fixed"), second, p, 0.5, options).distance,
+        100.0 + i)
+        << "answered for the dead primitive";
   }
   EXPECT_EQ(cache.stats().hits, 0u);
 }
@@ -184,7 +292,7 @@ TEST_F(AdaptationCacheTest, StaysWithinItsCapacity) {
   AdaptationCache cache(kCapacity);
   for (int i = 0; i < 500; ++i) {
     const Point p = make_point({0}, {0.001 * i});
-    expect_same_reach(cache.reach(promp, p, 0.5, options), promp->reach(p, 0.5, options));
+    expect_same_reach(cache.reach(key, promp, p, 0.5, options), promp->reach(p, 0.5, options));
   }
   const auto s = cache.stats();
   EXPECT_LE(s.bytes, kCapacity);
@@ -192,7 +300,7 @@ TEST_F(AdaptationCacheTest, StaysWithinItsCapacity) {
   EXPECT_LT(s.entries, 500u);
   EXPECT_EQ(s.entries + s.evictions, 500u);
   // A conditioned primitive larger than a shard is answered and not kept.
-  auto conditioned = cache.condition(promp, target, 0.5);
+  auto conditioned = cache.condition(key, promp, target, 0.5);
   ASSERT_TRUE(conditioned);
   expect_same_promp(*conditioned, *promp->condition(target, 0.5));
   EXPECT_EQ(cache.stats().entries, s.entries);
@@ -212,11 +320,11 @@ TEST_F(AdaptationCacheTest, FourThreadsShareOneCache) {
         for (std::size_t i = 0; i < points.size(); ++i) {
           const auto& p = points[(i + static_cast<std::size_t>(t)) % points.size()];
           const auto& d = direct[(i + static_cast<std::size_t>(t)) % points.size()];
-          auto c = cache.condition(promp, p, 0.6);
+          auto c = cache.condition(key, promp, p, 0.6);
           const auto* x = c ? dynamic_cast<const ProMP*>(c->get()) : nullptr;
           const auto* y = dynamic_cast<const ProMP*>(d.get());
           if (!x || x->mean() != y->mean() || x->cov() != y->cov()) ++wrong[static_cast<std::size_t>(t)];
-          const Reach a = cache.reach(*c, p, std::nullopt, options);
+          const Reach a = cache.reach(conditioned(key, p, 0.6), *c, p, std::nullopt, options);
           const Reach b = (*c)->reach(p, std::nullopt, options);
           if (a.phase != b.phase || a.distance != b.distance) ++wrong[static_cast<std::size_t>(t)];
         }

@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "engine/primitives/preparation.hpp"
 #include "tests/support/primitives/promp_builder.hpp"
 
 namespace mpseq::testing {
 
 std::shared_ptr<const primitives::Library> pick_and_place_library() {
-  auto library = std::make_shared<primitives::Library>();
-  library->name = "pick_and_place";
-  library->dims = {"x", "y", "z", "gripper"};
+  primitives::Library library;
+  library.name = "pick_and_place";
+  library.dims = {"x", "y", "z", "gripper"};
   const double hx = Scene::home_x, hy = Scene::home_y, hz = Scene::home_z, tz = Scene::table_z;
   const DimensionSpec open_hand{1.0, 1.0, 0.05, 0.05, true};
   const DimensionSpec closed_hand{0.0, 0.0, 0.05, 0.05, true};
@@ -31,15 +32,15 @@ std::shared_ptr<const primitives::Library> pick_and_place_library() {
                        {tz, tz, 0.05, 0.01, false, 0.0, 0.2},
                        closed_hand});
   };
-  library->primitives["pick_near"] = pick(0.45);
-  library->primitives["pick_far"] = pick(0.70);
-  library->primitives["close"] = hand(1.0, 0.0);
-  library->primitives["open"] = hand(0.0, 1.0);
-  library->primitives["place_left"] = place(-0.15);
-  library->primitives["place_right"] = place(-0.30);
-  library->primitives["home"] =
+  library.primitives["pick_near"] = pick(0.45);
+  library.primitives["pick_far"] = pick(0.70);
+  library.primitives["close"] = hand(1.0, 0.0);
+  library.primitives["open"] = hand(0.0, 1.0);
+  library.primitives["place_left"] = place(-0.15);
+  library.primitives["place_right"] = place(-0.30);
+  library.primitives["home"] =
       make_promp({{0.5, hx, 0.5, 0.01}, {0.0, hy, 0.5, 0.01}, {tz, hz, 0.5, 0.01}, open_hand});
-  return library;
+  return primitives::prepare(std::move(library), "tests/support pick_and_place_library");  // fixed content
 }
 
 primitives::Point make_point(const primitives::Library& library,
