@@ -236,7 +236,8 @@ TEST(DMP, RoundTripsThroughLibraryJson) {
 
 // A library as loaded is prepared under its content id: the SHA-256 of its canonical text, the id
 // the store keeps an upload of it under. The same content gives the same id however it is written
-// (here a covariance given unsymmetrised, which the model symmetrises); other content another.
+// (here the noise given per dimension, which the canonical form writes as one number); other
+// content another.
 TEST(LibraryJson, ALoadedLibraryCarriesTheStoresContentId) {
   auto lib = library_from_json(small_library());
   ASSERT_TRUE(lib.has_value()) << lib.error().message;
@@ -250,8 +251,7 @@ TEST(LibraryJson, ALoadedLibraryCarriesTheStoresContentId) {
   EXPECT_EQ(record->library->content_id, record->id);
 
   json written_otherwise = small_library();
-  written_otherwise["primitives"]["reach"]["cov"][0][1] = 0.4;
-  written_otherwise["primitives"]["reach"]["cov"][1][0] = 0.6;
+  written_otherwise["primitives"]["reach"]["noise"] = {1e-4, 1e-4};
   auto same = library_from_json(written_otherwise);
   ASSERT_TRUE(same.has_value()) << same.error().message;
   EXPECT_EQ((*same)->content_id, (*lib)->content_id);
