@@ -7,7 +7,6 @@
 
 namespace mpseq::api {
 
-
 // POST /v1/libraries/{id}/primitives/{name}/condition. params["name"] names the primitive; the body
 // is {"points": [{"point": {..}, "phase"?: z, "noise"?: v}], "trajectory_samples"?: N,
 // "options"?: {"k_sigma"?: k, "metric"?: "per_dimension" | "mahalanobis"}}. Each point is tested on
