@@ -181,14 +181,14 @@ bool read_target(const json& j, const primitives::Library& library, const std::s
 }
 
 // options.trajectory: {"samples": n} | {"phases": [z, ...]} | {"duration": s, "rate": hz}, and "std".
-void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
+void read_trajectory(const json& j, SequenceRequest& resolved, Reader& reader) {
   const std::string base = "/options/trajectory";
   if (!j.is_object()) {
     reader.add(base,
                "must be an object: {\"samples\": n}, {\"phases\": [..]} or {\"duration\": s, \"rate\": hz}");
     return;
   }
-  evaluation::Options& o = job.request.options;
+  evaluation::Options& o = resolved.request.options;
   const std::size_t problems_before = reader.problems.size();
   for (auto it = j.begin(); it != j.end(); ++it)
     if (it.key() != "samples" && it.key() != "phases" && it.key() != "duration" && it.key() != "rate" &&
@@ -202,7 +202,7 @@ void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
     if (!j["std"].is_boolean())
       reader.add(base + "/std", "must be true (mean and standard deviation) or false (mean only)");
     else
-      job.trajectory_std = j["std"].get<bool>();
+      resolved.trajectory_std = j["std"].get<bool>();
   }
   if (reader.problems.size() != problems_before) return;
 
@@ -246,20 +246,20 @@ void read_trajectory(const json& j, SequenceJob& job, Reader& reader) {
       return reader.add(base, "duration × rate asks for more than " +
                                   std::to_string(evaluation::limits::kMaxTrajectoryPhases) +
                                   " samples (limit)");
-    job.trajectory_time = std::move(time);
-    const auto& t = job.trajectory_time;
+    resolved.trajectory_time = std::move(time);
+    const auto& t = resolved.trajectory_time;
     o.trajectory_phases.resize(t.size());
     for (std::size_t k = 0; k < t.size(); ++k) o.trajectory_phases[k] = std::min(t[k] / duration, 1.0);
   }
 }
 
-void read_options(const json& j, SequenceJob& job, Reader& reader) {
+void read_options(const json& j, SequenceRequest& resolved, Reader& reader) {
   if (!j.is_object()) {
     reader.add("/options", "must be an object");
     return;
   }
-  evaluation::Options& o = job.request.options;
-  bool& report_elapsed = job.report_elapsed;
+  evaluation::Options& o = resolved.request.options;
+  bool& report_elapsed = resolved.report_elapsed;
   if (j.contains("trajectory_samples") && j.contains("trajectory"))
     reader.add("/options/trajectory_samples", "give trajectory_samples or trajectory, not both");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -299,7 +299,7 @@ void read_options(const json& j, SequenceJob& job, Reader& reader) {
       if (reader.integer(v, where, 0, evaluation::limits::kMaxTrajectoryPhases, u))
         o.trajectory_samples = static_cast<int>(u);
     } else if (key == "trajectory") {
-      read_trajectory(v, job, reader);
+      read_trajectory(v, resolved, reader);
     } else if (key == "condition_on_transition") {
       if (!v.is_boolean())
         reader.add(where, "must be true or false");
@@ -320,7 +320,7 @@ void read_options(const json& j, SequenceJob& job, Reader& reader) {
 
 }  // namespace
 
-Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& context) {
+Expected<SequenceRequest> sequence_request_from_json(const json& body, const Context& context) {
   Reader reader;
   if (!body.is_object()) return Error::at("", "a sequence request is a JSON object");
   static const std::set<std::string> known = {"grammar", "library", "transition", "viapoints", "targets",
@@ -330,19 +330,19 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
     if (!known.count(it.key()))
       reader.add(pointer_append("", it.key()), "unknown member of a sequence request");
 
-  SequenceJob job;
+  SequenceRequest resolved;
   if (!body.contains("grammar"))
     reader.add("/grammar", "required: the grammar's id or name, or the grammar itself");
   else
-    job.grammar = resolve_grammar(body["grammar"], context, reader);
+    resolved.grammar = resolve_grammar(body["grammar"], context, reader);
   if (!body.contains("library"))
     reader.add("/library", "required: the library's id or name, or the library itself");
   else {
-    job.library = resolve_library(body["library"], context, reader);
-    job.library_recurs = job.library && body["library"].is_string();
+    resolved.library = resolve_library(body["library"], context, reader);
+    resolved.library_recurs = resolved.library && body["library"].is_string();
   }
 
-  evaluation::Request& r = job.request;
+  evaluation::Request& r = resolved.request;
   if (body.contains("mode")) {
     const json& m = body["mode"];
     if (m == "sample")
@@ -371,18 +371,18 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
       r.start = body["start"].get<std::string>();
   }
   if (body.contains("wait") && !body["wait"].is_boolean()) reader.add("/wait", "must be true or false");
-  if (body.contains("options")) read_options(body["options"], job, reader);
+  if (body.contains("options")) read_options(body["options"], resolved, reader);
   if (body.contains("include")) {
     auto parts = answer_parts_from_json(body["include"], "/include");
     if (parts)
-      job.parts = *parts;
+      resolved.parts = *parts;
     else
       reader.nest("", parts.error());
   }
 
   // Points need the library's dimensions.
-  if (job.library) {
-    const auto& lib = *job.library;
+  if (resolved.library) {
+    const auto& lib = *resolved.library;
     if (body.contains("transition")) read_point(body["transition"], lib, "/transition", r.transition, reader);
     if (body.contains("viapoints")) {
       const json& v = body["viapoints"];
@@ -419,38 +419,38 @@ Expected<SequenceJob> sequence_job_from_json(const json& body, const Context& co
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
   if (reader.unavailable) return std::move(*reader.unavailable);
-  return checked_job(std::move(job));
+  return checked_sequence_request(std::move(resolved));
 }
 
-Expected<void> read_job_options(const json& options, SequenceJob& job) {
+Expected<void> read_sequence_options(const json& options, SequenceRequest& resolved) {
   Reader reader;
-  read_options(options, job, reader);
+  read_options(options, resolved, reader);
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
   return {};
 }
 
-Expected<SequenceJob> checked_job(SequenceJob job) {
-  if (!job.parts.has(AnswerPart::trajectory)) {  // nothing would write them
-    job.request.options.trajectory_samples = 0;
-    job.request.options.trajectory_phases.clear();
+Expected<SequenceRequest> checked_sequence_request(SequenceRequest resolved) {
+  if (!resolved.parts.has(AnswerPart::trajectory)) {  // nothing would write them
+    resolved.request.options.trajectory_samples = 0;
+    resolved.request.options.trajectory_phases.clear();
   }
-  const evaluation::Request& r = job.request;
+  const evaluation::Request& r = resolved.request;
   // Grammar and library against each other, and the request against both.
   std::vector<Problem> problems;
-  for (const auto& p : evaluation::check_compatibility(*job.grammar, *job.library)) {
+  for (const auto& p : evaluation::check_compatibility(*resolved.grammar, *resolved.library)) {
     if (p.where.empty() || p.where[0] == '/')
       problems.push_back({"/grammar" + p.where, p.message});
     else
       problems.push_back({"/grammar", p.where + ": " + p.message});
   }
-  for (auto& p : evaluation::check_request(*job.grammar, *job.library, r)) problems.push_back(std::move(p));
+  for (auto& p : evaluation::check_request(*resolved.grammar, *resolved.library, r)) problems.push_back(std::move(p));
   if (!problems.empty())
-    return Error::invalid("the request does not fit grammar '" + job.grammar->name() + "' and library '" +
-                              job.library->name + "'",
+    return Error::invalid("the request does not fit grammar '" + resolved.grammar->name() + "' and library '" +
+                              resolved.library->name + "'",
                           std::move(problems));
-  job.checked = true;
-  return job;
+  resolved.checked = true;
+  return resolved;
 }
 
 }  // namespace mpseq::api

@@ -57,11 +57,12 @@ const char* assertion_name(evaluation::Failure::Assertion a) {
 
 class ResultWriter {
  public:
-  ResultWriter(JsonWriter& w, const SequenceJob& job, ArrayTextCache* cache)
-      : w_(w), job_(job), g_(*job.grammar), dims_(job.library->dims), cache_(cache) {
+  ResultWriter(JsonWriter& w, const SequenceRequest& resolved, ArrayTextCache* cache)
+      : w_(w), resolved_(resolved), g_(*resolved.grammar), dims_(resolved.library->dims), cache_(cache) {
     map_order(dims_.size(), [&](std::size_t i) -> const std::string& { return dims_[i]; }, dim_order_);
-    map_order(job.request.targets.size(),
-              [&](std::size_t i) -> const std::string& { return job_.request.targets[i].key; }, target_order_);
+    map_order(
+        resolved.request.targets.size(),
+        [&](std::size_t i) -> const std::string& { return resolved_.request.targets[i].key; }, target_order_);
   }
 
   void result(const evaluation::Result& r) {
@@ -70,7 +71,7 @@ class ResultWriter {
       w_.key("bound");
       w_.value(evaluation::to_string(r.bound));
     }
-    if (job_.request.mode == evaluation::Mode::sample) {
+    if (resolved_.request.mode == evaluation::Mode::sample) {
       w_.key("draws");
       w_.value(r.draws_completed);
     }
@@ -84,7 +85,7 @@ class ResultWriter {
       w_.value(r.reason);
     }
     w_.key("seed");
-    w_.value(job_.request.seed);
+    w_.value(resolved_.request.seed);
     w_.key("sequences");
     w_.begin_array();
     for (const auto& seq : r.sequences) sequence(seq);
@@ -190,13 +191,13 @@ class ResultWriter {
     columns(t.mean);
     w_.key("phase");
     phases(t.phase);
-    if (job_.trajectory_std) {
+    if (resolved_.trajectory_std) {
       w_.key("std");
       columns(t.std);
     }
-    if (!job_.trajectory_time.empty()) {
+    if (!resolved_.trajectory_time.empty()) {
       w_.key("time");
-      w_.numbers(job_.trajectory_time.data(), job_.trajectory_time.size());
+      w_.numbers(resolved_.trajectory_time.data(), resolved_.trajectory_time.size());
     }
     w_.end_object();
   }
@@ -230,7 +231,7 @@ class ResultWriter {
   // The primitive as the evaluation conditioned it, in the library's convention (dimension-major
   // weights): the numbers POST …/condition answers for the same points.
   void weights(const primitives::Primitive& p) {
-    const bool covariance = job_.parts.has(AnswerPart::covariance);
+    const bool covariance = resolved_.parts.has(AnswerPart::covariance);
     w_.begin_object();
     if (const auto* promp = dynamic_cast<const primitives::ProMP*>(&p)) {
       if (covariance) {
@@ -288,7 +289,7 @@ class ResultWriter {
   }
 
   void step(const evaluation::Step& s) {
-    const bool whole = job_.parts.has(AnswerPart::steps);
+    const bool whole = resolved_.parts.has(AnswerPart::steps);
     w_.begin_object();
     if (whole) {
       w_.key("consumed");
@@ -304,11 +305,12 @@ class ResultWriter {
     }
     w_.key("terminal");
     w_.value(g_.symbol_name(s.terminal));
-    if (job_.parts.has(AnswerPart::trajectory) && !s.trajectory.phase.empty()) {
+    if (resolved_.parts.has(AnswerPart::trajectory) && !s.trajectory.phase.empty()) {
       w_.key("trajectory");
       trajectory(s.trajectory);
     }
-    if ((job_.parts.has(AnswerPart::weights) || job_.parts.has(AnswerPart::covariance)) && s.conditioned) {
+    if ((resolved_.parts.has(AnswerPart::weights) || resolved_.parts.has(AnswerPart::covariance)) &&
+        s.conditioned) {
       w_.key("weights");
       weights(*s.conditioned);
     }
@@ -318,15 +320,16 @@ class ResultWriter {
   void attributes(const evaluation::AttributeSummary& s) {
     w_.begin_object();
     w_.key("targets");
-    const std::size_t n = std::min(s.targets_left.size(), job_.request.targets.size());
+    const std::size_t n = std::min(s.targets_left.size(), resolved_.request.targets.size());
     const std::vector<std::size_t>* order = &target_order_;
-    if (n != job_.request.targets.size()) {
-      map_order(n, [&](std::size_t i) -> const std::string& { return job_.request.targets[i].key; }, scratch_);
+    if (n != resolved_.request.targets.size()) {
+      map_order(
+          n, [&](std::size_t i) -> const std::string& { return resolved_.request.targets[i].key; }, scratch_);
       order = &scratch_;
     }
     w_.begin_object();
     for (const std::size_t i : *order) {
-      w_.key(job_.request.targets[i].key);
+      w_.key(resolved_.request.targets[i].key);
       w_.value(s.targets_left[i]);
     }
     w_.end_object();
@@ -457,19 +460,19 @@ class ResultWriter {
     w_.begin_object();
     w_.key("probability");
     w_.value(seq.probability);
-    if (job_.parts.any_step_part()) {
+    if (resolved_.parts.any_step_part()) {
       w_.key("steps");
       w_.begin_array();
       for (const auto& s : seq.steps) step(s);
       w_.end_array();
     }
-    if (job_.parts.has(AnswerPart::terminals)) {
+    if (resolved_.parts.has(AnswerPart::terminals)) {
       w_.key("terminals");
       w_.begin_array();
       for (const auto t : seq.terminals) w_.value(g_.symbol_name(t));
       w_.end_array();
     }
-    if (job_.parts.has(AnswerPart::tree)) {
+    if (resolved_.parts.has(AnswerPart::tree)) {
       w_.key("tree");
       tree(seq);
     }
@@ -546,7 +549,7 @@ class ResultWriter {
     w_.value(s.deepest);
     w_.key("derivations");
     w_.value(s.derivations);
-    if (job_.report_elapsed) {
+    if (resolved_.report_elapsed) {
       w_.key("elapsed_ms");
       w_.value(s.elapsed_ms);
     }
@@ -556,7 +559,7 @@ class ResultWriter {
   }
 
   JsonWriter& w_;
-  const SequenceJob& job_;
+  const SequenceRequest& resolved_;
   const grammar::Grammar& g_;
   const std::vector<std::string>& dims_;
   ArrayTextCache* cache_;  // may be null
@@ -568,13 +571,13 @@ class ResultWriter {
 };
 
 // The text's size, roughly, so the string grows once: trajectories are the bulk (~20 bytes a double).
-std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) {
-  const std::size_t dims = job.library->dims.size();
-  const AnswerParts& parts = job.parts;
+std::size_t estimated_size(const evaluation::Result& r, const SequenceRequest& resolved) {
+  const std::size_t dims = resolved.library->dims.size();
+  const AnswerParts& parts = resolved.parts;
   std::size_t bytes = 1024 + 512 * r.failures.size();
   for (const auto& seq : r.sequences) {
     if (parts.has(AnswerPart::tree))
-      bytes += (256 + 64 * job.request.targets.size() + 32 * dims) * seq.tree.size();
+      bytes += (256 + 64 * resolved.request.targets.size() + 32 * dims) * seq.tree.size();
     if (!parts.any_step_part()) continue;
     for (const auto& s : seq.steps) {
       bytes += 512 + 40 * dims + s.trajectory.phase.size() * (12 + 2 * dims * 22);
@@ -590,15 +593,16 @@ std::size_t estimated_size(const evaluation::Result& r, const SequenceJob& job) 
 
 }  // namespace
 
-void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job,
+void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceRequest& resolved,
                            ArrayTextCache* cache) {
-  out.reserve(estimated_size(result, job));
-  ResultWriter(out, job, cache).result(result);
+  out.reserve(estimated_size(result, resolved));
+  ResultWriter(out, resolved, cache).result(result);
 }
 
-std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job, ArrayTextCache* cache) {
+std::string sequence_result_text(const evaluation::Result& result, const SequenceRequest& resolved,
+                                 ArrayTextCache* cache) {
   JsonWriter out;
-  write_sequence_result(out, result, job, cache);
+  write_sequence_result(out, result, resolved, cache);
   return out.take();
 }
 

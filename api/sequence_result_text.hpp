@@ -14,9 +14,9 @@ namespace mpseq::api {
 // The response body without "id" (the transport adds it): status, seed, sequences, reason,
 // failures and stats. No recursion: parse trees of any depth are written with an explicit stack.
 // With a cache, the trajectories' arrays come from it when written before (the same text).
-void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceJob& job,
+void write_sequence_result(JsonWriter& out, const evaluation::Result& result, const SequenceRequest& resolved,
                            ArrayTextCache* cache = nullptr);
-std::string sequence_result_text(const evaluation::Result& result, const SequenceJob& job,
+std::string sequence_result_text(const evaluation::Result& result, const SequenceRequest& resolved,
                                  ArrayTextCache* cache = nullptr);
 
 }  // namespace mpseq::api

@@ -197,15 +197,16 @@ std::vector<std::pair<std::string_view, double>> members(const ttt::Location& l)
 // "library": "tictactoe", "transition": home, "targets": {"field": [field], "stone": [stone]},
 // "mode": "sample", "n": 1, "seed": seed, "options": options, "include": include} (targets in that order, a
 // JSON object's), built without that JSON. tests/api/tictactoe_handlers_test.cpp holds the two equal.
-Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, const ttt::Stone& stone,
-                               const ttt::LabelledLocation& field, const MoveRequest& m) {
-  SequenceJob job;
-  job.grammar = std::move(resources.grammar);
-  job.library = std::move(resources.library);
-  job.library_recurs = true;  // stored, or the compiled-in example: both live as long as the server
-  const auto& dims = job.library->dims;
+Expected<SequenceRequest> move_sequence(Resources resources, const ttt::Layout& layout,
+                                        const ttt::Stone& stone, const ttt::LabelledLocation& field,
+                                        const MoveRequest& m) {
+  SequenceRequest resolved;
+  resolved.grammar = std::move(resources.grammar);
+  resolved.library = std::move(resources.library);
+  resolved.library_recurs = true;  // stored, or the compiled-in example: both live as long as the server
+  const auto& dims = resolved.library->dims;
   std::vector<Problem> problems;
-  evaluation::Request& r = job.request;
+  evaluation::Request& r = resolved.request;
   auto home = members(layout.home.at);
   home.emplace_back("gripper", layout.home.gripper);
   layout_point(std::move(home), dims, "/transition", r.transition, problems);
@@ -219,16 +220,18 @@ Expected<SequenceJob> move_job(Resources resources, const ttt::Layout& layout, c
   r.seed = m.seed;
   if (!problems.empty()) return Error::invalid("the sequence request is invalid", std::move(problems));
   if (!m.options.empty())
-    if (auto read = read_job_options(m.options, job); !read) return read.error();
-  job.parts = m.parts;
-  return checked_job(std::move(job));
+    if (auto read = read_sequence_options(m.options, resolved); !read) return read.error();
+  resolved.parts = m.parts;
+  return checked_sequence_request(std::move(resolved));
 }
 
+}  // namespace
+
 // The move's answer: its members in name order, as a json object has them, the sequence written in
-// its place by the sequence writer (no copy of its text). Nothing when `limits` are given and the
-// sequence needs more.
-std::optional<Response> move_answer(const TicTacToeMove& move, const Context& ctx,
-                                    const std::string& request_id, const TrialLimits* limits) {
+// its place by the sequence handler (no copy of its text).
+std::optional<Response> answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx,
+                                              const std::string& request_id,
+                                              const std::optional<TrialLimits>& trial) {
   JsonWriter out(512);
   out.begin_object();
   out.key("board");
@@ -238,13 +241,9 @@ std::optional<Response> move_answer(const TicTacToeMove& move, const Context& ct
   out.key("outcome");
   out.value(move.outcome);
   out.key("sequence");
-  std::optional<SequenceAnswer> sequence;
-  if (limits)
-    sequence = try_answer_sequence(move.job, ctx, request_id, *limits, &out);
-  else
-    sequence = answer_sequence(move.job, ctx, request_id, &out);
+  auto sequence = answer_sequence(move.sequence, ctx, request_id, {&out, trial});
   if (!sequence) return std::nullopt;
-  if (!sequence->ok) return std::move(sequence->problem);
+  if (sequence->status != 200) return sequence;
   out.key("stone");
   out.value(move.stone);
   out.key("stones");
@@ -256,8 +255,6 @@ std::optional<Response> move_answer(const TicTacToeMove& move, const Context& ct
   response.outcome = std::move(sequence->outcome);
   return response;
 }
-
-}  // namespace
 
 Response handle_tictactoe_layout(const Request& /*request*/) {
   return json_response(200, layout_json(ttt::standard_layout()).dump());
@@ -297,27 +294,18 @@ TicTacToeMoveReading read_tictactoe_move(const nlohmann::json& body, const Conte
   }
   const ttt::Stone& stone = *layout.stone(chosen->stone);
   const ttt::LabelledLocation& field = layout.fields[chosen->field];
-  auto job = move_job(*named, layout, stone, field, m);
-  if (!job) {
-    reading.problem = problem(job.error(), request_id);
+  auto resolved = move_sequence(*named, layout, stone, field, m);
+  if (!resolved) {
+    reading.problem = problem(resolved.error(), request_id);
     return reading;
   }
   TicTacToeMove move{
-      chosen->after.str(),   chosen->field, ttt::to_string(chosen->after.outcome()), chosen->stone, {},
-      std::move(job).value()};
+      chosen->after.str(),        chosen->field, ttt::to_string(chosen->after.outcome()), chosen->stone, {},
+      std::move(resolved).value()};
   for (const auto& s : m.stones)
     if (s != chosen->stone) move.stones_left.push_back(s);
   reading.move = std::move(move);
   return reading;
-}
-
-Response answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx, const std::string& request_id) {
-  return *move_answer(move, ctx, request_id, nullptr);
-}
-
-std::optional<Response> try_answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx,
-                                                  const std::string& request_id, const TrialLimits& limits) {
-  return move_answer(move, ctx, request_id, &limits);
 }
 
 Response handle_tictactoe_move(const Request& request, const Context& ctx) {
@@ -325,7 +313,7 @@ Response handle_tictactoe_move(const Request& request, const Context& ctx) {
   if (!body) return problem(body.error(), request.request_id);
   auto reading = read_tictactoe_move(*body, ctx, request.request_id);
   if (!reading.move) return std::move(reading.problem);
-  return answer_tictactoe_move(*reading.move, ctx, request.request_id);
+  return *answer_tictactoe_move(*reading.move, ctx, request.request_id);
 }
 
 }  // namespace mpseq::api

@@ -24,7 +24,7 @@ Response handle_tictactoe_layout(const Request& request);
 Response handle_tictactoe_move(const Request& request, const Context& ctx);
 
 // The same in two halves, for a transport that decides where the evaluation runs: the move decided
-// (cheap: the board, the stone, the field by backward induction, the sequence job built), then its
+// (cheap: the board, the stone, the field by backward induction, the sequence request resolved), then its
 // answer written around the evaluated sequence.
 struct TicTacToeMove {
   std::string board;  // after the move
@@ -32,7 +32,7 @@ struct TicTacToeMove {
   std::string outcome;
   std::string stone;
   std::vector<std::string> stones_left;
-  SequenceJob job;  // home to the stone, the stone to the field
+  SequenceRequest sequence;  // home to the stone, the stone to the field
 };
 struct TicTacToeMoveReading {
   std::optional<TicTacToeMove> move;
@@ -41,9 +41,10 @@ struct TicTacToeMoveReading {
 // `body` already parsed (and, by the HTTP service, validated against its schema).
 TicTacToeMoveReading read_tictactoe_move(const nlohmann::json& body, const Context& ctx,
                                          const std::string& request_id);
-Response answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx, const std::string& request_id);
-// The answer when the sequence's evaluation ends within `limits` (try_answer_sequence), else nothing.
-std::optional<Response> try_answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx,
-                                                  const std::string& request_id, const TrialLimits& limits);
+// The move's answer around its sequence's (answer_sequence, with the same trial): nothing only
+// when a trial is given and the evaluation needs more.
+std::optional<Response> answer_tictactoe_move(const TicTacToeMove& move, const Context& ctx,
+                                              const std::string& request_id,
+                                              const std::optional<TrialLimits>& trial = std::nullopt);
 
 }  // namespace mpseq::api

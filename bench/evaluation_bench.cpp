@@ -12,7 +12,9 @@
 #include "api/array_text_cache.hpp"
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
+#include "api/json_body.hpp"
 #include "api/library_json.hpp"
+#include "api/problem.hpp"
 #include "api/resource_handlers.hpp"
 #include "api/sequence_handler.hpp"
 #include "api/tictactoe_handlers.hpp"
@@ -145,6 +147,15 @@ class OneCatalog : public api::Catalog {
   std::shared_ptr<const primitives::Library> library_;
 };
 
+// As a transport answers a request: the body parsed, read (its resources resolved), then answered.
+api::Response answer_sequence_text(const api::Request& request, const api::Context& context) {
+  auto body = api::parse_json_body(request.body);
+  if (!body) return api::problem(body.error(), request.request_id);
+  auto resolved = api::sequence_request_from_json(*body, context);
+  if (!resolved) return api::problem(resolved.error(), request.request_id);
+  return *api::answer_sequence(*resolved, context, request.request_id);
+}
+
 void BM_SequenceHandlerTicTacToe(benchmark::State& state) {
   TicTacToe t;
   OneCatalog catalog(t);
@@ -156,7 +167,7 @@ void BM_SequenceHandlerTicTacToe(benchmark::State& state) {
   api::Context context{&catalog, nullptr, nullptr};
   std::size_t bytes = 0;
   for (auto _ : state) {
-    auto response = api::handle_sequence(request, context);
+    auto response = answer_sequence_text(request, context);
     if (response.status != 200) state.SkipWithError(response.body.c_str());
     bytes = response.body.size();
     benchmark::DoNotOptimize(response);

@@ -92,9 +92,10 @@ int run_sequence(const SequenceArgs& args) {
     (*body)["library"] = std::move(json).value();
   }
   put_answer_flags(args, *body);
-  api::Request request;
-  request.body = body->dump();
-  return emit(api::handle_sequence(request, api::Context{}));
+  const api::Context context;
+  auto resolved = api::sequence_request_from_json(*body, context);
+  if (!resolved) return emit(api::problem(resolved.error(), ""));
+  return emit(*api::answer_sequence(*resolved, context, ""));
 }
 
 }  // namespace

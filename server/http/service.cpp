@@ -33,6 +33,14 @@ const std::vector<std::string> kJson = {"application/json"};
 // run there from the start): a cached tic-tac-toe move takes 11 to 17 evaluations and ~20 µs.
 constexpr api::TrialLimits kConnectionThreadTrial{64, 2.0};
 
+// A sequence request's work on a pool thread: the body read (its resources resolved through the
+// store), then answered by the sequence handler.
+api::Response answer_sequence_body(const json& body, const api::Context& context, const std::string& rid) {
+  auto resolved = api::sequence_request_from_json(body, context);
+  if (!resolved) return api::problem(resolved.error(), rid);
+  return *api::answer_sequence(*resolved, context, rid);
+}
+
 HttpResponse unavailable(const std::string& detail, const std::string& request_id, int retry_after = 1) {
   auto r = api::problem(503, "Service Unavailable", detail, {}, request_id);
   r.headers.emplace_back("Retry-After", std::to_string(retry_after));
@@ -386,13 +394,13 @@ HttpResponse Service::post_move(const HttpRequest& req, const RouteMatch& m, con
   }
   // A move whose evaluation is short (the adaptations it needs cached, a few evaluations) is
   // answered here: the hand-off to the pool and back would cost more than the evaluation.
-  if (auto answer = api::try_answer_tictactoe_move(*reading.move, context, rid, kConnectionThreadTrial)) {
+  if (auto answer = api::answer_tictactoe_move(*reading.move, context, rid, kConnectionThreadTrial)) {
     observe(*answer);
     return std::move(*answer);
   }
   auto move = std::make_shared<const api::TicTacToeMove>(std::move(*reading.move));
   return evaluate(req, "tictactoe", rid, [move, rid](const api::Context& pool_context) {
-    return api::answer_tictactoe_move(*move, pool_context, rid);
+    return *api::answer_tictactoe_move(*move, pool_context, rid);
   });
 }
 
@@ -408,7 +416,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
 
   if (wait) {
     auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
-      return api::handle_sequence(*request, context, rid);
+      return answer_sequence_body(*request, context, rid);
     });
     if (response.status < 200 || response.status >= 300) return response;
     response.body = sequence_result_body(id, response, false, 0);
@@ -438,7 +446,9 @@ Service::JobPlan Service::sequence_job(const std::shared_ptr<Job>& job, std::sha
                                        const std::string& rid) {
   JobPlan plan;
   plan.key = job->id;
-  plan.work = [request, rid](const api::Context& context) { return api::handle_sequence(*request, context, rid); };
+  plan.work = [request, rid](const api::Context& context) {
+    return answer_sequence_body(*request, context, rid);
+  };
   plan.result = [job](const api::Response& r, bool cancelled) {
     return sequence_result_body(job->id, r, cancelled, job->progress.load());
   };

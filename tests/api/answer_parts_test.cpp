@@ -19,6 +19,7 @@
 #include "api/tictactoe_handlers.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 #include "tests/support/api/example_catalog.hpp"
+#include "tests/support/api/sequence_answer.hpp"
 
 namespace mpseq::api {
 namespace {
@@ -55,7 +56,7 @@ json request(json include = nullptr, json options = json::object()) {
 }
 
 Response answer(const json& body) {
-  return handle_sequence(body, Context{&catalog()}, "test");
+  return testing::answer_sequence_body(body, Context{&catalog()});
 }
 
 json solved(const json& body) {

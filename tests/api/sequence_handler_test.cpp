@@ -10,6 +10,7 @@
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
+#include "support/api/sequence_answer.hpp"
 #include "support/evaluation/pick_and_place.hpp"
 
 namespace mpseq::api {
@@ -40,9 +41,7 @@ json scene_request(double stone_x, double stone_y, double field_x, double field_
 }
 
 Response call(const json& body) {
-  Request r;
-  r.body = body.dump();
-  return handle_sequence(r, Context{});
+  return testing::answer_sequence_text(body.dump(), Context{});
 }
 
 TEST(SequenceApi, SolvedResponseHasTheApiShape) {
@@ -138,19 +137,19 @@ TEST(SequenceApi, OnlyAStoredLibrarysAdaptationsAreKept) {
   cached.adaptations = &cache;
   json inline_body = scene_request(0.70, 0.30, 0.50, -0.15);
   inline_body["options"]["report_elapsed"] = false;
-  const auto inline_plain = handle_sequence(inline_body, plain, "r");
+  const auto inline_plain = testing::answer_sequence_body(inline_body, plain, "r");
   ASSERT_EQ(inline_plain.status, 200) << inline_plain.body;
-  EXPECT_EQ(handle_sequence(inline_body, cached, "r").body, inline_plain.body);
+  EXPECT_EQ(testing::answer_sequence_body(inline_body, cached, "r").body, inline_plain.body);
   EXPECT_EQ(cache.stats().hits + cache.stats().misses, 0u) << "an inline library went through the cache";
 
   json stored_body = inline_body;
   stored_body["library"] = "pp";
-  const auto stored_plain = handle_sequence(stored_body, plain, "r");
+  const auto stored_plain = testing::answer_sequence_body(stored_body, plain, "r");
   ASSERT_EQ(stored_plain.status, 200) << stored_plain.body;
-  EXPECT_EQ(handle_sequence(stored_body, cached, "r").body, stored_plain.body);
+  EXPECT_EQ(testing::answer_sequence_body(stored_body, cached, "r").body, stored_plain.body);
   const auto first = cache.stats();
   EXPECT_GT(first.misses, 0u);
-  EXPECT_EQ(handle_sequence(stored_body, cached, "r").body, stored_plain.body);
+  EXPECT_EQ(testing::answer_sequence_body(stored_body, cached, "r").body, stored_plain.body);
   const auto second = cache.stats();
   EXPECT_EQ(second.misses, first.misses) << "the same stored request again adapted something anew";
   EXPECT_GT(second.hits, first.hits);
@@ -236,11 +235,10 @@ TEST(SequenceApi, BadFieldsAreLocated) {
 }
 
 TEST(SequenceApi, MalformedJsonIsAProblemNotACrash) {
-  Request r;
-  r.body = "{\"grammar\": ";
-  EXPECT_EQ(handle_sequence(r, Context{}).status, 400);  // not JSON at all: Bad Request, not a schema problem
-  r.body = std::string(100, '[') + std::string(100, ']');
-  const Response deep = handle_sequence(r, Context{});
+  // not JSON at all: Bad Request, not a schema problem
+  EXPECT_EQ(testing::answer_sequence_text("{\"grammar\": ", Context{}).status, 400);
+  const Response deep =
+      testing::answer_sequence_text(std::string(100, '[') + std::string(100, ']'), Context{});
   EXPECT_GE(deep.status, 400);
   EXPECT_LT(deep.status, 500);
 }
@@ -269,9 +267,7 @@ TEST(AttributeSequence, ResponseJsonShowsTheValuesUnderEachNodesAttributes) {
                    {{"point", {{"x", 0.50}, {"y", -0.18}, {"z", 0.02}}}}}}}},
                {"mode", "most_probable"},
                {"seed", 1}};
-  api::Request r;
-  r.body = body.dump();
-  const api::Response response = api::handle_sequence(r, api::Context{});
+  const api::Response response = call(body);
   ASSERT_EQ(response.status, 200) << response.body;
   const json out = json::parse(response.body);
   ASSERT_EQ(out["status"], "solved") << response.body;

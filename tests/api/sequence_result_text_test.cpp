@@ -44,11 +44,11 @@ json partial_point_to_json(const primitives::Point& p, const std::vector<std::st
   return out;
 }
 
-json attributes_to_json(const evaluation::AttributeSummary& s, const SequenceJob& job) {
+json attributes_to_json(const evaluation::AttributeSummary& s, const SequenceRequest& resolved) {
   json targets = json::object();
   for (std::size_t i = 0; i < s.targets_left.size(); ++i)
-    targets[job.request.targets[i].key] = s.targets_left[i];
-  return {{"transition", partial_point_to_json(*s.transition, job.library->dims)},
+    targets[resolved.request.targets[i].key] = s.targets_left[i];
+  return {{"transition", partial_point_to_json(*s.transition, resolved.library->dims)},
           {"viapoints", s.viapoints_left},
           {"targets", std::move(targets)}};
 }
@@ -64,11 +64,11 @@ json consumed_to_json(const evaluation::Consumed& c, const std::vector<std::stri
   return out;
 }
 
-json step_to_json(const evaluation::Step& step, const SequenceJob& job) {
-  const auto& dims = job.library->dims;
+json step_to_json(const evaluation::Step& step, const SequenceRequest& resolved) {
+  const auto& dims = resolved.library->dims;
   json consumed = json::array();
   for (const auto& c : step.consumed) consumed.push_back(consumed_to_json(c, dims));
-  json out = {{"terminal", job.grammar->symbol_name(step.terminal)},
+  json out = {{"terminal", resolved.grammar->symbol_name(step.terminal)},
               {"primitive", step.primitive},
               {"start", point_to_json(step.start, dims)},
               {"end", point_to_json(step.end, dims)},
@@ -78,8 +78,9 @@ json step_to_json(const evaluation::Step& step, const SequenceJob& job) {
 }
 
 // Nested nodes built bottom-up without recursion: children come after their parent in the flat tree.
-json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& steps, const SequenceJob& job) {
-  const auto& g = *job.grammar;
+json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& steps,
+                  const SequenceRequest& resolved) {
+  const auto& g = *resolved.grammar;
   std::vector<json> nodes(seq.tree.size());
   for (std::size_t i = seq.tree.size(); i-- > 0;) {
     const auto& n = seq.tree[i];
@@ -87,7 +88,8 @@ json tree_to_json(const evaluation::Sequence& seq, const std::vector<json>& step
         {"symbol", g.symbol_name(n.symbol)},
         {"kind", n.terminal ? "terminal" : "nonterminal"},
         {"p", n.p},
-        {"attributes", {{"in", attributes_to_json(n.in, job)}, {"out", attributes_to_json(n.out, job)}}}};
+        {"attributes",
+         {{"in", attributes_to_json(n.in, resolved)}, {"out", attributes_to_json(n.out, resolved)}}}};
     if (n.rule) {
       node["rule"] = *n.rule;
       node["alternative"] = g.rule(*n.rule).alternative;
@@ -142,7 +144,7 @@ const char* assertion_name(evaluation::Failure::Assertion a) {
   return "unknown";
 }
 
-json failure_to_json(const evaluation::Failure& f, const SequenceJob& job) {
+json failure_to_json(const evaluation::Failure& f, const SequenceRequest& resolved) {
   json out = {{"assert", assertion_name(f.assertion)},
               {"message", f.message},
               {"symbol_path", f.symbol_path},
@@ -153,27 +155,27 @@ json failure_to_json(const evaluation::Failure& f, const SequenceJob& job) {
     out["primitive"] = f.primitive;
     out["distance"] = std::isfinite(f.distance) ? json(f.distance) : json(nullptr);
     out["phase"] = f.phase;
-    if (f.dimension >= 0 && static_cast<std::size_t>(f.dimension) < job.library->dims.size())
-      out["dimension"] = job.library->dims[static_cast<std::size_t>(f.dimension)];
+    if (f.dimension >= 0 && static_cast<std::size_t>(f.dimension) < resolved.library->dims.size())
+      out["dimension"] = resolved.library->dims[static_cast<std::size_t>(f.dimension)];
   }
   if (!f.primitives.empty()) out["primitives"] = f.primitives;
   if (!f.keyword.empty()) out["keyword"] = f.keyword;
   if (!f.label.empty()) out["label"] = f.label;
   if (f.index >= 0) out["index"] = f.index;
-  if (f.point.size() > 0) out["point"] = partial_point_to_json(f.point, job.library->dims);
+  if (f.point.size() > 0) out["point"] = partial_point_to_json(f.point, resolved.library->dims);
   if (!f.after.empty()) out["after"] = f.after;
   return out;
 }
 
-json reference_result(const evaluation::Result& result, const SequenceJob& job) {
+json reference_result(const evaluation::Result& result, const SequenceRequest& resolved) {
   json sequences = json::array();
   for (const auto& seq : result.sequences) {
     std::vector<json> steps;
     steps.reserve(seq.steps.size());
-    for (const auto& s : seq.steps) steps.push_back(step_to_json(s, job));
+    for (const auto& s : seq.steps) steps.push_back(step_to_json(s, resolved));
     json terminals = json::array();
-    for (auto t : seq.terminals) terminals.push_back(job.grammar->symbol_name(t));
-    json tree = tree_to_json(seq, steps, job);
+    for (auto t : seq.terminals) terminals.push_back(resolved.grammar->symbol_name(t));
+    json tree = tree_to_json(seq, steps, resolved);
     sequences.push_back({{"terminals", std::move(terminals)},
                          {"probability", seq.probability},
                          {"steps", std::move(steps)},
@@ -184,23 +186,22 @@ json reference_result(const evaluation::Result& result, const SequenceJob& job) 
                 {"conditionings", result.stats.conditionings},
                 {"derivations", result.stats.derivations},
                 {"deepest", result.stats.deepest}};
-  if (job.report_elapsed) stats["elapsed_ms"] = result.stats.elapsed_ms;
+  if (resolved.report_elapsed) stats["elapsed_ms"] = result.stats.elapsed_ms;
   json out = {{"status", evaluation::to_string(result.status)},
-              {"seed", job.request.seed},
+              {"seed", resolved.request.seed},
               {"sequences", std::move(sequences)},
               {"stats", std::move(stats)}};
   if (result.status != evaluation::Status::solved) {
     out["reason"] = result.reason;
     json failures = json::array();
-    for (const auto& f : result.failures) failures.push_back(failure_to_json(f, job));
+    for (const auto& f : result.failures) failures.push_back(failure_to_json(f, resolved));
     out["failures"] = std::move(failures);
   }
   if (result.status == evaluation::Status::budget_exhausted)
     out["bound"] = evaluation::to_string(result.bound);
-  if (job.request.mode == evaluation::Mode::sample) out["draws"] = result.draws_completed;
+  if (resolved.request.mode == evaluation::Mode::sample) out["draws"] = result.draws_completed;
   return out;
 }
-
 
 // ---- Comparisons.
 
@@ -302,27 +303,29 @@ class MemberOrder : public nlohmann::json_sax<json> {
 }
 
 struct Evaluated {
-  SequenceJob job;
+  SequenceRequest resolved;
   evaluation::Result result;
 };
 
 Evaluated evaluate_body(const json& body) {
-  auto job = sequence_job_from_json(body, Context{});
-  EXPECT_TRUE(job.has_value()) << (job ? "" : job.error().message);
-  if (!job) return {};
-  auto result = evaluation::evaluate(*job->grammar, *job->library, job->request);
+  auto resolved = sequence_request_from_json(body, Context{});
+  EXPECT_TRUE(resolved.has_value()) << (resolved ? "" : resolved.error().message);
+  if (!resolved) return {};
+  auto result = evaluation::evaluate(*resolved->grammar, *resolved->library, resolved->request);
   EXPECT_TRUE(result.has_value()) << (result ? "" : result.error().message);
   if (!result) return {};
-  return {std::move(job).value(), std::move(result).value()};
+  return {std::move(resolved).value(), std::move(result).value()};
 }
 
 // What a client reads from the reference tree's text (NaN and inf as null, invalid UTF-8
 // replaced), read back. grisu2's text reads back as the tree's doubles, bit for bit.
-json received_before(const Evaluated& e) { return json::parse(json_text(reference_result(e.result, e.job))); }
+json received_before(const Evaluated& e) {
+  return json::parse(json_text(reference_result(e.result, e.resolved)));
+}
 
 // The text against the reference, and its member order.
 void expect_reference_value(const Evaluated& e) {
-  const std::string text = sequence_result_text(e.result, e.job);
+  const std::string text = sequence_result_text(e.result, e.resolved);
   EXPECT_TRUE(same_value(json::parse(text), received_before(e)));
   EXPECT_TRUE(members_sorted(text));
 }
@@ -356,23 +359,23 @@ TEST(SequenceResultText, TheSharedTrajectoryCacheChangesNoText) {
   const Evaluated e = evaluate_body(scene_request(0.72, 0.30, 0.50, -0.30));
   ASSERT_EQ(e.result.status, evaluation::Status::solved);
   Evaluated renamed = e;
-  auto library = std::make_shared<primitives::Library>(*e.job.library);
+  auto library = std::make_shared<primitives::Library>(*e.resolved.library);
   library->dims[0] = "renamed_" + library->dims[0];
-  renamed.job.library = library;
+  renamed.resolved.library = library;
 
   ArrayTextCache cache(1 << 20);
-  const std::string plain = sequence_result_text(e.result, e.job);
-  const std::string plain_renamed = sequence_result_text(renamed.result, renamed.job);
+  const std::string plain = sequence_result_text(e.result, e.resolved);
+  const std::string plain_renamed = sequence_result_text(renamed.result, renamed.resolved);
   ASSERT_NE(plain, plain_renamed);
-  EXPECT_EQ(sequence_result_text(e.result, e.job, &cache), plain);
+  EXPECT_EQ(sequence_result_text(e.result, e.resolved, &cache), plain);
   const auto first = cache.stats();
   EXPECT_GT(first.misses, 0u);
-  EXPECT_EQ(sequence_result_text(e.result, e.job, &cache), plain);
+  EXPECT_EQ(sequence_result_text(e.result, e.resolved, &cache), plain);
   // Every array from the cache the second time (some already the first: sequences share steps).
   EXPECT_EQ(cache.stats().hits, first.hits + (first.hits + first.misses));
   EXPECT_EQ(cache.stats().misses, first.misses);
-  EXPECT_EQ(sequence_result_text(renamed.result, renamed.job, &cache), plain_renamed);
-  EXPECT_EQ(sequence_result_text(renamed.result, renamed.job, &cache), plain_renamed);
+  EXPECT_EQ(sequence_result_text(renamed.result, renamed.resolved, &cache), plain_renamed);
+  EXPECT_EQ(sequence_result_text(renamed.result, renamed.resolved, &cache), plain_renamed);
 }
 
 TEST(SequenceResultText, TopKAndMostProbableAreTheTreesValue) {
@@ -452,10 +455,10 @@ TEST(SequenceResultText, EdgeCasesAreTheTreesValue) {
   Evaluated e = evaluate_body(scene_request(0.72, 0.30, 0.50, -0.30));
   ASSERT_EQ(e.result.status, evaluation::Status::solved);
   // Dimension names out of order, repeated (the last one wins, as object[name] = v did), not ASCII.
-  auto library = std::make_shared<primitives::Library>(*e.job.library);
+  auto library = std::make_shared<primitives::Library>(*e.resolved.library);
   library->dims = {"z", "a\"quoted\"", "z", "\xc3\xa9t\xc3\xa9"};
-  e.job.library = library;
-  e.job.request.targets.push_back({"field", {}});  // a repeated target key
+  e.resolved.library = library;
+  e.resolved.request.targets.push_back({"field", {}});  // a repeated target key
   auto& seq = e.result.sequences[0];
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -530,10 +533,10 @@ TEST(SequenceResultText, AHundredThousandLevelTreeNeedsNoStack) {
   constexpr std::uint32_t kLevels = 100000;
   const Evaluated e = chain(kLevels);
   // In a thread with 256 KiB of stack: a writer recursing per level would need megabytes.
-  struct Job {
+  struct Work {
     const Evaluated* e;
     std::string text;
-  } job{&e, {}};
+  } work{&e, {}};
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, 256 * 1024);
@@ -541,23 +544,23 @@ TEST(SequenceResultText, AHundredThousandLevelTreeNeedsNoStack) {
   ASSERT_EQ(pthread_create(
                 &thread, &attr,
                 [](void* p) -> void* {
-                  auto* j = static_cast<Job*>(p);
-                  j->text = sequence_result_text(j->e->result, j->e->job);
+                  auto* j = static_cast<Work*>(p);
+                  j->text = sequence_result_text(j->e->result, j->e->resolved);
                   return nullptr;
                 },
-                &job),
+                &work),
             0);
   pthread_join(thread, nullptr);
   pthread_attr_destroy(&attr);
   // Every level opened and closed (the value itself is compared at 10 000 levels above): the first
   // sequence's tree, up to the second's, opens a child kLevels - 1 times.
-  const std::size_t first = job.text.find("\"tree\":"), second = job.text.find("\"tree\":", first + 1);
+  const std::size_t first = work.text.find("\"tree\":"), second = work.text.find("\"tree\":", first + 1);
   ASSERT_NE(first, std::string::npos);
-  const std::string tree = job.text.substr(first, second == std::string::npos ? second : second - first);
+  const std::string tree = work.text.substr(first, second == std::string::npos ? second : second - first);
   std::size_t opened = 0;
   for (std::size_t at = 0; (at = tree.find("\"children\":[{", at)) != std::string::npos; ++at) ++opened;
   EXPECT_EQ(opened, kLevels - 1);
-  EXPECT_TRUE(members_sorted(job.text));
+  EXPECT_TRUE(members_sorted(work.text));
 }
 
 // ---- The writer's parts.

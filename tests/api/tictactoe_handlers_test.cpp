@@ -16,6 +16,7 @@
 #include "engine/tasks/tictactoe/game.hpp"
 #include "engine/tasks/tictactoe/layout.hpp"
 #include "tests/support/api/example_catalog.hpp"
+#include "tests/support/api/sequence_answer.hpp"
 
 namespace mpseq::tasks::tictactoe {
 namespace {
@@ -127,9 +128,7 @@ TEST(TicTacToeHandlers, TheEmbeddedSequenceIsTheSequenceHandlersAnswer) {
                           {"n", 1},
                           {"seed", seed},
                           {"options", {{"report_elapsed", false}}}};
-    api::Request sequence_request;
-    sequence_request.body = request.dump();
-    const auto alone = api::handle_sequence(sequence_request, ctx);
+    const auto alone = testing::answer_sequence_text(request.dump(), ctx);
     ASSERT_EQ(alone.status, 200) << alone.body;
     const std::string key = "\"sequence\":";
     const auto at = r.body.find(key);
@@ -299,13 +298,13 @@ TEST(TicTacToeHandlers, AMoveTriedWithinLimitsAnswersAsTheWholeMoveOrNotAtAll) {
     const json body = {{"board", "X........"}, {"seed", seed}, {"options", {{"report_elapsed", false}}}};
     const auto reading = read(body);
     ASSERT_TRUE(reading.move);
-    const auto whole = api::answer_tictactoe_move(*reading.move, ctx, "r");
+    const auto whole = *api::answer_tictactoe_move(*reading.move, ctx, "r");
     EXPECT_EQ(whole.body, move(body, ctx).body) << "seed " << seed;
-    const auto tried = api::try_answer_tictactoe_move(*reading.move, ctx, "r", {1000, 1e9});
+    const auto tried = api::answer_tictactoe_move(*reading.move, ctx, "r", api::TrialLimits{1000, 1e9});
     ASSERT_TRUE(tried) << "a move takes far fewer than 1000 evaluations";
     EXPECT_EQ(tried->body, whole.body) << "seed " << seed;
     EXPECT_EQ(tried->outcome, "solved");
-    EXPECT_FALSE(api::try_answer_tictactoe_move(*reading.move, ctx, "r", {1, 1e9}))
+    EXPECT_FALSE(api::answer_tictactoe_move(*reading.move, ctx, "r", api::TrialLimits{1, 1e9}))
         << "a move takes more than one evaluation";
   }
   // A bound the request sets itself is its answer wherever the move runs.
@@ -314,9 +313,9 @@ TEST(TicTacToeHandlers, AMoveTriedWithinLimitsAnswersAsTheWholeMoveOrNotAtAll) {
                         {"options", {{"report_elapsed", false}, {"max_evaluations", 3}}}};
   const auto reading = read(bounded);
   ASSERT_TRUE(reading.move);
-  const auto tried = api::try_answer_tictactoe_move(*reading.move, ctx, "r", {64, 1e9});
+  const auto tried = api::answer_tictactoe_move(*reading.move, ctx, "r", api::TrialLimits{64, 1e9});
   ASSERT_TRUE(tried);
-  EXPECT_EQ(tried->body, api::answer_tictactoe_move(*reading.move, ctx, "r").body);
+  EXPECT_EQ(tried->body, api::answer_tictactoe_move(*reading.move, ctx, "r")->body);
   EXPECT_EQ(json::parse(tried->body)["sequence"]["status"], "budget_exhausted") << tried->body;
 }
 

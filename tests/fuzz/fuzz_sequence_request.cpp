@@ -14,6 +14,8 @@
 
 #include "api/grammar_json.hpp"
 #include "api/handler.hpp"
+#include "api/json_body.hpp"
+#include "api/problem.hpp"
 #include "api/sequence_handler.hpp"
 #include "fuzz_support.hpp"
 
@@ -39,6 +41,15 @@ class SmallCatalog final : public api::Catalog {
  private:
   std::shared_ptr<const grammar::Grammar> grammar_;
 };
+
+// As the transports answer a body: read (its resources resolved through the catalog), then answered.
+api::Response answer(const api::Request& request, const api::Context& context) {
+  auto body = api::parse_json_body(request.body);
+  if (!body) return api::problem(body.error(), request.request_id);
+  auto resolved = api::sequence_request_from_json(*body, context);
+  if (!resolved) return api::problem(resolved.error(), request.request_id);
+  return *api::answer_sequence(*resolved, context, request.request_id);
+}
 
 void clamp(json& object, const char* key, double most) {
   if (object.is_object() && object.contains(key) && object[key].is_number() && object[key].get<double>() > most)
@@ -68,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   api::Context context;
   context.catalog = &catalog;
-  const auto response = api::handle_sequence(request, context);
+  const auto response = answer(request, context);
   MPSEQ_FUZZ_CHECK(response.status < 500, "a 5xx for a client's request");
   const auto answer = json::parse(response.body, nullptr, false);
   MPSEQ_FUZZ_CHECK(!answer.is_discarded(), "an answer that is not JSON");
