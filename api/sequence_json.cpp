@@ -318,31 +318,31 @@ void read_options(const json& j, SequenceRequest& resolved, Reader& reader) {
   }
 }
 
-}  // namespace
-
-Expected<SequenceRequest> sequence_request_from_json(const json& body, const Context& context) {
-  Reader reader;
-  if (!body.is_object()) return Error::at("", "a sequence request is a JSON object");
+void check_members(const json& body, Reader& reader) {
   static const std::set<std::string> known = {"grammar", "library", "transition", "viapoints", "targets",
                                               "mode",    "n",       "k",          "seed",      "options",
                                               "start",   "wait",    "include"};
   for (auto it = body.begin(); it != body.end(); ++it)
     if (!known.count(it.key()))
       reader.add(pointer_append("", it.key()), "unknown member of a sequence request");
+}
 
-  SequenceRequest resolved;
+// "grammar" and "library": found through the catalog, or read inline.
+void read_resources(const json& body, const Context& context, SequenceRequest& resolved, Reader& reader) {
   if (!body.contains("grammar"))
     reader.add("/grammar", "required: the grammar's id or name, or the grammar itself");
   else
     resolved.grammar = resolve_grammar(body["grammar"], context, reader);
-  if (!body.contains("library"))
+  if (!body.contains("library")) {
     reader.add("/library", "required: the library's id or name, or the library itself");
-  else {
-    resolved.library = resolve_library(body["library"], context, reader);
-    resolved.library_recurs = resolved.library && body["library"].is_string();
+    return;
   }
+  resolved.library = resolve_library(body["library"], context, reader);
+  resolved.library_recurs = resolved.library && body["library"].is_string();
+}
 
-  evaluation::Request& r = resolved.request;
+// What the search does: "mode", "n", "k", "seed", "start".
+void read_search(const json& body, evaluation::Request& r, Reader& reader) {
   if (body.contains("mode")) {
     const json& m = body["mode"];
     if (m == "sample")
@@ -370,6 +370,55 @@ Expected<SequenceRequest> sequence_request_from_json(const json& body, const Con
     else
       r.start = body["start"].get<std::string>();
   }
+}
+
+// "transition", "viapoints" and "targets", in the library's dimensions.
+void read_points(const json& body, const primitives::Library& lib, evaluation::Request& r, Reader& reader) {
+  if (body.contains("transition")) read_point(body["transition"], lib, "/transition", r.transition, reader);
+  if (body.contains("viapoints")) {
+    const json& v = body["viapoints"];
+    if (!v.is_array())
+      reader.add("/viapoints", "must be an array of points");
+    else
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        evaluation::Target t;
+        if (read_target(v[i], lib, pointer_append("/viapoints", i), true, t, reader))
+          r.viapoints.push_back(std::move(t));
+      }
+  }
+  if (!body.contains("targets")) return;
+  const json& t = body["targets"];
+  if (!t.is_object()) {
+    reader.add("/targets", "must be an object from keyword to a list of {point, label}");
+    return;
+  }
+  for (auto it = t.begin(); it != t.end(); ++it) {
+    const std::string base = pointer_append("/targets", it.key());
+    evaluation::TargetList list{it.key(), {}};
+    if (!it.value().is_array()) {
+      reader.add(base, "must be an array of {point, label}");
+      continue;
+    }
+    for (std::size_t i = 0; i < it.value().size(); ++i) {
+      evaluation::Target target;
+      if (read_target(it.value()[i], lib, pointer_append(base, i), false, target, reader))
+        list.points.push_back(std::move(target));
+    }
+    r.targets.push_back(std::move(list));
+  }
+}
+
+}  // namespace
+
+// Every member is read and every problem collected before any is reported, in the body's order of
+// concerns: its members, its resources, the search, the answer's shape, its points.
+Expected<SequenceRequest> sequence_request_from_json(const json& body, const Context& context) {
+  if (!body.is_object()) return Error::at("", "a sequence request is a JSON object");
+  Reader reader;
+  SequenceRequest resolved;
+  check_members(body, reader);
+  read_resources(body, context, resolved, reader);
+  read_search(body, resolved.request, reader);
   if (body.contains("wait") && !body["wait"].is_boolean()) reader.add("/wait", "must be true or false");
   if (body.contains("options")) read_options(body["options"], resolved, reader);
   if (body.contains("include")) {
@@ -379,43 +428,7 @@ Expected<SequenceRequest> sequence_request_from_json(const json& body, const Con
     else
       reader.nest("", parts.error());
   }
-
-  // Points need the library's dimensions.
-  if (resolved.library) {
-    const auto& lib = *resolved.library;
-    if (body.contains("transition")) read_point(body["transition"], lib, "/transition", r.transition, reader);
-    if (body.contains("viapoints")) {
-      const json& v = body["viapoints"];
-      if (!v.is_array())
-        reader.add("/viapoints", "must be an array of points");
-      else
-        for (std::size_t i = 0; i < v.size(); ++i) {
-          evaluation::Target t;
-          if (read_target(v[i], lib, pointer_append("/viapoints", i), true, t, reader))
-            r.viapoints.push_back(std::move(t));
-        }
-    }
-    if (body.contains("targets")) {
-      const json& t = body["targets"];
-      if (!t.is_object())
-        reader.add("/targets", "must be an object from keyword to a list of {point, label}");
-      else
-        for (auto it = t.begin(); it != t.end(); ++it) {
-          const std::string base = pointer_append("/targets", it.key());
-          evaluation::TargetList list{it.key(), {}};
-          if (!it.value().is_array()) {
-            reader.add(base, "must be an array of {point, label}");
-            continue;
-          }
-          for (std::size_t i = 0; i < it.value().size(); ++i) {
-            evaluation::Target target;
-            if (read_target(it.value()[i], lib, pointer_append(base, i), false, target, reader))
-              list.points.push_back(std::move(target));
-          }
-          r.targets.push_back(std::move(list));
-        }
-    }
-  }
+  if (resolved.library) read_points(body, *resolved.library, resolved.request, reader);  // their dimensions
   if (!reader.problems.empty())
     return Error::invalid("the sequence request is invalid", std::move(reader.problems));
   if (reader.unavailable) return std::move(*reader.unavailable);
@@ -444,10 +457,11 @@ Expected<SequenceRequest> checked_sequence_request(SequenceRequest resolved) {
     else
       problems.push_back({"/grammar", p.where + ": " + p.message});
   }
-  for (auto& p : evaluation::check_request(*resolved.grammar, *resolved.library, r)) problems.push_back(std::move(p));
+  for (auto& p : evaluation::check_request(*resolved.grammar, *resolved.library, r))
+    problems.push_back(std::move(p));
   if (!problems.empty())
-    return Error::invalid("the request does not fit grammar '" + resolved.grammar->name() + "' and library '" +
-                              resolved.library->name + "'",
+    return Error::invalid("the request does not fit grammar '" + resolved.grammar->name() +
+                              "' and library '" + resolved.library->name + "'",
                           std::move(problems));
   resolved.checked = true;
   return resolved;
