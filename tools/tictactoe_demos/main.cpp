@@ -6,22 +6,19 @@
 //   tictactoe_demos --demos-dir DIR                          also write DIR/<primitive>.json in the
 //                                                            format of `mpseq learn --demos`
 // Options: --seed S (default 2018, the paper's year), --basis N (default 15).
-#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "api/library_json.hpp"
+#include "api/demonstrations_json.hpp"
+#include "api/library_file.hpp"
 #include "engine/primitives/learning.hpp"
 #include "engine/tasks/tictactoe/demonstrations.hpp"
 
 namespace {
 
-using nlohmann::json;
 namespace ttt = mpseq::tasks::tictactoe;
 namespace prim = mpseq::primitives;
 
@@ -33,16 +30,6 @@ struct Options {
 
 std::vector<std::string> dim_names() {
   return {ttt::kDimNames.begin(), ttt::kDimNames.end()};
-}
-
-json demonstrations_json(const std::vector<ttt::Demonstration>& demos, int basis) {
-  json list = json::array();
-  for (const auto& d : demos) {
-    json points = json::array();
-    for (const auto& p : d.points) points.push_back(json(std::vector<double>(p.begin(), p.end())));
-    list.push_back({{"time", d.time}, {"points", std::move(points)}});
-  }
-  return {{"dims", dim_names()}, {"basis", {{"n", basis}}}, {"demonstrations", std::move(list)}};
 }
 
 mpseq::Expected<prim::Library> build_library(const Options& o) {
@@ -67,61 +54,11 @@ mpseq::Expected<prim::Library> build_library(const Options& o) {
     library.primitives[name] = *promp;
     if (!o.demos_dir.empty()) {
       std::ofstream f(o.demos_dir + "/" + name + ".json");
-      f << demonstrations_json(list, o.basis).dump() << '\n';
+      f << mpseq::api::demonstrations_text(converted, library.dims, o.basis) << '\n';
       if (!f) return mpseq::Error::invalid("cannot write " + o.demos_dir + "/" + name + ".json");
     }
   }
   return library;
-}
-
-// One primitive a line, so that a diff of the committed file shows which primitive changed.
-std::string format_library(const json& j) {
-  std::ostringstream s;
-  s << "{\n  \"name\": " << j["name"].dump() << ",\n  \"dims\": " << j["dims"].dump()
-    << ",\n  \"primitives\": {";
-  bool first = true;
-  for (const auto& [name, p] : j["primitives"].items()) {
-    s << (first ? "\n" : ",\n") << "    " << json(name).dump() << ": " << p.dump();
-    first = false;
-  }
-  s << "\n  }";
-  for (const auto& [key, value] : j.items())
-    if (key != "name" && key != "dims" && key != "primitives")
-      s << ",\n  " << json(key).dump() << ": " << value.dump();
-  s << "\n}\n";
-  return s.str();
-}
-
-// Numbers agree to 1e-9 relative (or 1e-12 absolute): the same arithmetic on another machine or
-// compiler may round the last bits differently.
-bool same(const json& a, const json& b, const std::string& where, std::string& diff) {
-  if (a.is_number() && b.is_number()) {
-    const double x = a.get<double>(), y = b.get<double>();
-    if (std::abs(x - y) <= 1e-12 + 1e-9 * std::max(std::abs(x), std::abs(y))) return true;
-    diff = where + ": " + a.dump() + " != " + b.dump();
-    return false;
-  }
-  if (a.type() != b.type() || a.size() != b.size()) {
-    diff = where + ": different shape";
-    return false;
-  }
-  if (a.is_object()) {
-    for (const auto& [k, v] : a.items()) {
-      if (!b.contains(k)) {
-        diff = where + "/" + k + ": missing";
-        return false;
-      }
-      if (!same(v, b[k], where + "/" + k, diff)) return false;
-    }
-    return true;
-  }
-  if (a.is_array()) {
-    for (std::size_t i = 0; i < a.size(); ++i)
-      if (!same(a[i], b[i], where + "/" + std::to_string(i), diff)) return false;
-    return true;
-  }
-  if (a != b) diff = where + ": " + a.dump() + " != " + b.dump();
-  return a == b;
 }
 
 int run(const Options& o) {
@@ -130,10 +67,9 @@ int run(const Options& o) {
     std::cerr << "tictactoe_demos: learning failed: " << library.error().message << '\n';
     return 1;
   }
-  const json built = mpseq::api::library_to_json(*library);
   if (!o.out.empty()) {
     std::ofstream f(o.out);
-    f << format_library(built);
+    f << mpseq::api::library_file_text(*library);
     if (!f) {
       std::cerr << "tictactoe_demos: cannot write " << o.out << '\n';
       return 1;
@@ -142,15 +78,16 @@ int run(const Options& o) {
               << ")\n";
   }
   if (!o.check.empty()) {
-    std::ifstream f(o.check);
-    const json committed = json::parse(f, nullptr, false);
-    if (committed.is_discarded()) {
-      std::cerr << "tictactoe_demos: " << o.check << " is not JSON\n";
+    std::ifstream f(o.check, std::ios::binary);
+    std::stringstream committed;
+    committed << f.rdbuf();
+    const auto diff = mpseq::api::library_file_difference(committed.str(), *library);
+    if (!diff) {
+      std::cerr << "tictactoe_demos: " << o.check << " " << diff.error().message << '\n';
       return 1;
     }
-    std::string diff;
-    if (!same(committed, built, "", diff)) {
-      std::cerr << "tictactoe_demos: " << o.check << " differs from a rebuild: " << diff
+    if (*diff) {
+      std::cerr << "tictactoe_demos: " << o.check << " differs from a rebuild: " << **diff
                 << "\n  rebuild it with: tictactoe_demos --out " << o.check << '\n';
       return 1;
     }
