@@ -1,16 +1,19 @@
 #include "server/http/service.hpp"
 
-#include <cmath>
 #include <future>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "api/health_json.hpp"
+#include "api/job_json.hpp"
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
 #include "api/resource_handlers.hpp"
 #include "api/schema_registry.hpp"
 #include "api/schema_validation.hpp"
+#include "api/sequence_submission.hpp"
+#include "server/evaluation_outcome.hpp"
 #include "server/http/request_id.hpp"
 #include "server/http/request_screen.hpp"
 #include "server/logging.hpp"
@@ -47,40 +50,8 @@ HttpResponse unavailable(const std::string& detail, const std::string& request_i
   return r;
 }
 
-HttpResponse plain_json(int status, const json& body) {
-  return api::json_response(status, body.dump());
-}
-
 bool is_write(const std::string& method) {
   return method != "GET" && method != "HEAD" && method != "OPTIONS";
-}
-
-std::string outcome_of(const HttpResponse& r) {
-  if (r.status == 503) return "rejected";
-  if (r.status == 499) return "cancelled";
-  if (r.status >= 500) return "error";
-  if (r.status >= 400) return "invalid";
-  return r.outcome.empty() ? "ok" : r.outcome;  // the handler says; never a parse of the body
-}
-
-// A handler's JSON object with "id" added in front, as text: the body can be large (trajectories)
-// and parsing it again only to add one member would cost more than the evaluation.
-std::string with_id(const std::string& object, const std::string& id) {
-  const std::string member = "\"id\":" + json(id).dump();
-  if (object.size() < 2 || object.front() != '{') return "{" + member + "}";
-  const bool empty = object.find_first_not_of(" \t\r\n", 1) == object.size() - 1;
-  return "{" + member + (empty ? "" : ",") + object.substr(1);
-}
-
-// A sequence request as the handler should see it: no "wait" (an HTTP matter), and a deadline no
-// longer than the server's. Changed in place: the request stays a JSON value up to the handler.
-void prepare_sequence_body(json& body, int deadline_ms) {
-  body.erase("wait");
-  auto& options = body["options"];
-  if (!options.is_object()) options = json::object();
-  if (!options.contains("deadline_ms") || !options["deadline_ms"].is_number() ||
-      options["deadline_ms"].get<double>() > deadline_ms)
-    options["deadline_ms"] = deadline_ms;
 }
 
 // The body dispatch parsed and validated against the route's schema, taken, not copied. Without it
@@ -92,30 +63,14 @@ Expected<std::shared_ptr<json>> parsed_body(const HttpRequest& req, const RouteM
   return std::make_shared<json>(std::move(*parsed));
 }
 
-// A finished sequence as stored: the handler's answer with our id (or, for a failure, the problem).
-std::string sequence_result_body(const std::string& id, const api::Response& r, bool cancelled,
-                                 std::uint64_t progress) {
-  if (r.status >= 200 && r.status < 300 && !r.body.empty() && r.body.front() == '{') return with_id(r.body, id);
-  if (cancelled) return json{{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", progress}}}}.dump();
-  return json{{"id", id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
-}
-
-std::string job_noun(const Job& job) {
-  return job.kind == Job::Kind::induction ? "induction" : "sequence";
-}
-
-// What a running job has done so far.
-json progress_json(const Job& job) {
-  if (job.kind == Job::Kind::sequence) return {{"evaluations", job.progress.load()}};
-  const double best = job.best_score.load();
-  return {{"proposals", job.progress.load()},
-          {"best_score", std::isfinite(best) ? json(best) : json(nullptr)}};
-}
-
-// Finished results share the store's result table; an induction's key is prefixed so that an
-// induction id never answers as a sequence, nor the other way round.
-std::string result_key(const std::string& noun, const std::string& id) {
-  return noun == "induction" ? "induce-" + id : id;
+// 202 with the job's first status and its Location under `collection`, or the problem that kept it.
+HttpResponse accepted(const Expected<JobLifecycle::Submitted>& submitted, const std::string& collection,
+                      const std::string& request_id) {
+  if (!submitted) return api::problem(submitted.error(), request_id);
+  auto response =
+      api::json_response(202, api::job_status_text(submitted->id, submitted->status, submitted->progress));
+  response.headers.emplace_back("Location", collection + submitted->id);
+  return response;
 }
 
 }  // namespace
@@ -124,7 +79,6 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
     : config_(config),
       metrics_(metrics),
       pool_(pool),
-      jobs_(jobs),
       auth_(config.api_token),
       cors_(config.cors_origins),
       static_files_(config.web_dir),
@@ -132,7 +86,12 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
                                            : nullptr),
       adaptations_(config.adaptation_cache_mb > 0
                        ? std::make_unique<primitives::AdaptationCache>(config.adaptation_cache_mb << 20)
-                       : nullptr) {
+                       : nullptr),
+      jobs_(pool, jobs, metrics,
+            [this](Job::Kind kind, std::shared_ptr<const json> request, const std::string& request_id) {
+              return job_work(kind, std::move(request), request_id);
+            },
+            {text_cache_.get(), adaptations_.get()}) {
   add_routes();
 }
 
@@ -158,11 +117,7 @@ void Service::add_routes() {
   };
 
   r.add(get(
-      "/healthz",
-      [](const HttpRequest&, const RouteMatch&) {
-        return plain_json(200, {{"status", "ok"}});
-      },
-      true));
+      "/healthz", [](const HttpRequest&, const RouteMatch&) { return api::health_response("ok"); }, true));
   r.add(get(
       "/readyz",
       [this](const HttpRequest&, const RouteMatch& m) {
@@ -170,7 +125,7 @@ void Service::add_routes() {
           case Readiness::ready:
             if (auto* store = attached_store(); store && !store->check())
               return unavailable("the database is unavailable", m.request_id);
-            return plain_json(200, {{"status", "ready"}});
+            return api::health_response("ready");
           case Readiness::starting:
             return unavailable("starting", m.request_id);
           case Readiness::draining:
@@ -286,10 +241,10 @@ void Service::add_routes() {
       [this](const HttpRequest& req, const RouteMatch& m) { return post_sequence(req, m, m.request_id); },
       kJson, "sequence_request.json"});
   r.add(get("/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-    return get_result(m, m.request_id, "sequence");
+    return get_result(Job::Kind::sequence, m, m.request_id);
   }));
   r.add(Route{"DELETE", "/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-                return delete_result(m, m.request_id, "sequence");
+                return delete_result(Job::Kind::sequence, m, m.request_id);
               }});
 
   r.add(Route{
@@ -297,10 +252,10 @@ void Service::add_routes() {
       [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); },
       kJson, "induction_request.json"});
   r.add(get("/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-    return get_result(m, m.request_id, "induction");
+    return get_result(Job::Kind::induction, m, m.request_id);
   }));
   r.add(Route{"DELETE", "/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-                return delete_result(m, m.request_id, "induction");
+                return delete_result(Job::Kind::induction, m, m.request_id);
               }});
 
   r.add(get("/v1/tictactoe/layout", [](const HttpRequest&, const RouteMatch& m) -> HttpResponse {
@@ -374,7 +329,7 @@ HttpResponse Service::evaluate(const HttpRequest& request, const std::string& ki
                             std::to_string(config_.deadline_ms) + " ms",
                         {Problem{"", "deadline exceeded"}}, request_id);
   }
-  metrics_.observe_evaluation(kind, outcome_of(response), seconds);
+  metrics_.observe_evaluation(kind, evaluation_outcome(response), seconds);
   return response;
 }
 
@@ -385,7 +340,7 @@ HttpResponse Service::post_move(const HttpRequest& req, const RouteMatch& m, con
   api::Context context{attached_store(), &cancel_all_, nullptr, text_cache_.get(), adaptations_.get()};
   auto reading = api::read_tictactoe_move(**parsed, context, rid);
   const auto observe = [&](const HttpResponse& answer) {
-    metrics_.observe_evaluation("tictactoe", outcome_of(answer),
+    metrics_.observe_evaluation("tictactoe", evaluation_outcome(answer),
                                 std::chrono::duration<double>(Clock::now() - start).count());
   };
   if (!reading.move) {
@@ -408,130 +363,39 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   auto parsed = parsed_body(req, m);
   if (!parsed) return api::problem(parsed.error(), rid);
   auto body = std::move(*parsed);
-  const bool wait = !(body->contains("wait") && (*body)["wait"].is_boolean() && !(*body)["wait"].get<bool>());
-  if (body->is_object()) prepare_sequence_body(*body, config_.deadline_ms);  // else the handler says why
+  const bool wait = api::sequence_waits(*body);
+  api::prepare_sequence_body(*body, config_.deadline_ms);
   std::shared_ptr<const json> request = std::move(body);
+  if (!wait) return accepted(jobs_.submit(Job::Kind::sequence, request, rid), "/v1/sequences/", rid);
+
   const auto id = random_hex(16);
-  const std::string location = "/v1/sequences/" + id;
-
-  if (wait) {
-    auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
-      return answer_sequence_body(*request, context, rid);
-    });
-    if (response.status < 200 || response.status >= 300) return response;
-    response.body = sequence_result_body(id, response, false, 0);
-    if (auto stored = attached_store()->put_sequence(id, response.body); !stored)
-      log_event(spdlog::level::err, "cannot store a sequence",
-                {{"request_id", rid}, {"error", stored.error().message}});
-    response.status = 201;
-    response.headers.emplace_back("Location", location);
-    return response;
-  }
-
-  if (runner_) {
-    if (auto queued = runner_->queue().enqueue(id, "sequence", request->dump()); !queued)
-      return api::problem(queued.error(), rid);
-    runner_->wake();
-  } else {
-    auto job = jobs_.create(id);
-    if (!submit_job(job, sequence_job(job, request, rid), rid))
-      return unavailable("the evaluation queue is full; retry shortly", rid);
-  }
-  auto response = plain_json(202, {{"id", id}, {"status", "queued"}, {"progress", {{"evaluations", 0}}}});
-  response.headers.emplace_back("Location", location);
+  auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
+    return answer_sequence_body(*request, context, rid);
+  });
+  if (response.status < 200 || response.status >= 300) return response;
+  response.body = api::stored_result_text(id, response, false, {});
+  if (auto stored = attached_store()->put_sequence(id, response.body); !stored)
+    log_event(spdlog::level::err, "cannot store a sequence",
+              {{"request_id", rid}, {"error", stored.error().message}});
+  response.status = 201;
+  response.headers.emplace_back("Location", "/v1/sequences/" + id);
   return response;
 }
 
-Service::JobPlan Service::sequence_job(const std::shared_ptr<Job>& job, std::shared_ptr<const json> request,
-                                       const std::string& rid) {
-  JobPlan plan;
-  plan.key = job->id;
-  plan.work = [request, rid](const api::Context& context) {
-    return answer_sequence_body(*request, context, rid);
-  };
-  plan.result = [job](const api::Response& r, bool cancelled) {
-    return sequence_result_body(job->id, r, cancelled, job->progress.load());
-  };
-  return plan;
-}
-
-Expected<Service::JobPlan> Service::induction_job(const std::shared_ptr<Job>& job, const json& body,
-                                                  const std::string& rid) {
+Expected<JobLifecycle::Work> Service::job_work(Job::Kind kind, std::shared_ptr<const json> request,
+                                               const std::string& rid) const {
+  if (kind == Job::Kind::sequence)
+    return JobLifecycle::Work(
+        [request, rid](const api::Context& context) { return answer_sequence_body(*request, context, rid); });
   api::ResourceStore* store = attached_store();
   api::Context resolving{store};
-  auto read = api::induction_request_from_json(body, resolving);
+  auto read = api::induction_request_from_json(*request, resolving);
   if (!read) return read.take_error();
-  auto request = std::make_shared<const api::InductionRequest>(std::move(*read));
+  auto induction = std::make_shared<const api::InductionRequest>(std::move(*read));
   const auto budget = std::chrono::milliseconds(config_.deadline_ms);
-  JobPlan plan;
-  plan.key = result_key("induction", job->id);
-  plan.work = [request, store, budget, rid](const api::Context& context) {
-    return api::handle_induce(*request, context, store, Clock::now() + budget, rid);
-  };
-  plan.result = [job](const api::Response& r, bool cancelled) {
-    if (r.status >= 200 && r.status < 300)
-      return with_id("{\"status\":\"finished\"," + r.body.substr(1), job->id);
-    if (cancelled)
-      return json{{"id", job->id}, {"status", "cancelled"}, {"progress", progress_json(*job)}}.dump();
-    return json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(r.body, nullptr, false)}}.dump();
-  };
-  return plan;
-}
-
-bool Service::submit_job(const std::shared_ptr<Job>& job, JobPlan plan, const std::string& rid) {
-  const std::string kind = job_noun(*job);
-  api::ResourceStore* store = attached_store();
-  const auto submitted = pool_.try_submit([this, job, plan = std::move(plan), store, kind, rid] {
-    job->state = Job::State::running;
-    const auto start = Clock::now();
-    api::Context context{
-        store, &job->cancel, &job->progress, text_cache_.get(), adaptations_.get(), &job->best_score};
-    api::Response r;
-    try {
-      r = plan.work(context);
-    } catch (...) {
-      r = api::problem(500, "Internal Server Error", "the " + kind + " failed unexpectedly", {}, rid);
-    }
-    const bool cancelled = job->cancel && (r.status < 200 || r.status >= 300);
-    // A shared job stopped by this replica's shutdown is not cancelled: another replica runs it.
-    const bool give_back = job->shared && cancelled && cancel_all_;
-    const auto body = plan.result(r, cancelled);
-    if (job->shared) {
-      runner_->finish(*job, plan.key, body, give_back);
-    } else if (auto stored = store->put_sequence(plan.key, body); !stored) {
-      log_event(spdlog::level::err, "cannot store a result",
-                {{"request_id", rid}, {"kind", kind}, {"error", stored.error().message}});
-    }
-    metrics_.observe_evaluation(kind, cancelled ? "cancelled" : outcome_of(r),
-                                std::chrono::duration<double>(Clock::now() - start).count());
-    job->state = Job::State::finished;
-    jobs_.remove(job->id);
+  return JobLifecycle::Work([induction, store, budget, rid](const api::Context& context) {
+    return api::handle_induce(*induction, context, store, Clock::now() + budget, rid);
   });
-  if (!submitted) {
-    jobs_.remove(job->id);
-    metrics_.observe_evaluation(kind, "rejected", 0.0);
-  }
-  return submitted;
-}
-
-std::shared_ptr<Job> Service::start_claimed(const ClaimedJob& claimed) {
-  const bool induction = claimed.kind == "induction";
-  auto job = jobs_.create(claimed.id, induction ? Job::Kind::induction : Job::Kind::sequence, true);
-  job->cancel = claimed.cancel;
-  const std::string rid = "job-" + claimed.id;
-  auto body = std::make_shared<json>(json::parse(claimed.request, nullptr, false));
-  auto plan = induction ? induction_job(job, *body, rid) : Expected<JobPlan>(sequence_job(job, body, rid));
-  if (!plan) {
-    // What was valid when queued is not any more (a library deleted meanwhile): the job fails.
-    runner_->finish(*job, result_key(job_noun(*job), job->id),
-                    json{{"id", job->id}, {"status", "failed"}, {"error", json::parse(api::problem(plan.error(), rid).body)}}
-                        .dump(),
-                    false);
-    jobs_.remove(job->id);
-    return job;
-  }
-  if (!submit_job(job, std::move(*plan), rid)) return nullptr;
-  return job;
 }
 
 HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m, const std::string& rid) {
@@ -542,85 +406,36 @@ HttpResponse Service::post_induction(const HttpRequest& req, const RouteMatch& m
   api::Context resolving{attached_store()};
   auto read = api::induction_request_from_json(*body, resolving);
   if (!read) return api::problem(read.error(), rid);
+  if (!read->wait)
+    return accepted(jobs_.submit(Job::Kind::induction, body, rid), "/v1/grammars/induce/", rid);
+
   auto request = std::make_shared<const api::InductionRequest>(std::move(*read));
   api::ResourceStore* store = attached_store();
   const auto budget = std::chrono::milliseconds(config_.deadline_ms);
-
-  if (request->wait) {
-    // The handler stops itself before the server's deadline and answers its best grammar so far.
-    const auto deadline = Clock::now() + budget - std::min(budget / 10, std::chrono::milliseconds(500));
-    return evaluate(req, "induction", rid, [request, store, deadline, rid](const api::Context& context) {
-      return api::handle_induce(*request, context, store, deadline, rid);
-    });
-  }
-
-  const auto id = random_hex(16);
-  const std::string location = "/v1/grammars/induce/" + id;
-  const char* state = "queued";
-  json progress = {{"proposals", 0}, {"best_score", nullptr}};
-  if (runner_) {
-    if (auto queued = runner_->queue().enqueue(id, "induction", body->dump()); !queued)
-      return api::problem(queued.error(), rid);
-    runner_->wake();
-  } else {
-    auto job = jobs_.create(id, Job::Kind::induction);
-    auto plan = induction_job(job, *body, rid);
-    if (!plan) return api::problem(plan.error(), rid);
-    if (!submit_job(job, std::move(*plan), rid)) return unavailable("the evaluation queue is full; retry shortly", rid);
-    // The job may already run (and have progress) by the time this answer is written: say which.
-    if (job->state != Job::State::queued) state = "running";
-    progress = progress_json(*job);
-  }
-  auto response = plain_json(202, {{"id", id}, {"status", state}, {"progress", progress}});
-  response.headers.emplace_back("Location", location);
-  return response;
+  // The handler stops itself before the server's deadline and answers its best grammar so far.
+  const auto deadline = Clock::now() + budget - std::min(budget / 10, std::chrono::milliseconds(500));
+  return evaluate(req, "induction", rid, [request, store, deadline, rid](const api::Context& context) {
+    return api::handle_induce(*request, context, store, deadline, rid);
+  });
 }
 
-HttpResponse Service::get_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
+HttpResponse Service::get_result(Job::Kind kind, const RouteMatch& m, const std::string& rid) const {
   const auto& id = m.params.at("id");
-  const auto unfinished = [&](const char* state, bool cancel, json progress) {
-    auto r = plain_json(200, {{"id", id}, {"status", cancel ? "cancelling" : state}, {"progress", std::move(progress)}});
-    r.headers.emplace_back("Retry-After", "1");
-    r.headers.emplace_back("Cache-Control", "no-store");
-    return r;
-  };
-  if (auto job = jobs_.find(id); job && job->state != Job::State::finished && job_noun(*job) == noun)
-    return unfinished(job->state == Job::State::queued ? "queued" : "running", job->cancel, progress_json(*job));
-  if (runner_) {  // queued, or running on another replica
-    auto shared = runner_->queue().status(id, noun);
-    if (!shared) return api::problem(shared.error(), rid);
-    if (*shared) {
-      const auto& s = **shared;
-      json progress = noun == "induction"
-                          ? json{{"proposals", s.progress}, {"best_score", s.best_score ? json(*s.best_score) : json(nullptr)}}
-                          : json{{"evaluations", s.progress}};
-      return unfinished(s.running ? "running" : "queued", s.cancel, std::move(progress));
-    }
-  }
-  auto body = attached_store()->sequence(result_key(noun, id));
-  if (!body) return api::problem(body.error(), rid);
-  if (*body) return api::json_response(200, **body);
-  return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
-                      {Problem{"", "unknown " + noun}}, rid);
+  auto found = jobs_.find(kind, id);
+  if (!found) return api::problem(found.error(), rid);
+  if (found->ended()) return api::json_response(200, std::move(found->result));
+  auto r = api::json_response(200, api::job_status_text(id, found->status, found->progress));
+  r.headers.emplace_back("Retry-After", "1");
+  r.headers.emplace_back("Cache-Control", "no-store");
+  return r;
 }
 
-HttpResponse Service::delete_result(const RouteMatch& m, const std::string& rid, const std::string& noun) {
+HttpResponse Service::delete_result(Job::Kind kind, const RouteMatch& m, const std::string& rid) {
   const auto& id = m.params.at("id");
-  const auto cancelling = [&] { return plain_json(202, {{"id", id}, {"status", "cancelling"}}); };
-  auto job = jobs_.find(id);
-  const bool local = job && job->state != Job::State::finished && job_noun(*job) == noun;
-  if (local) job->cancel = true;
-  if (runner_ && (!local || job->shared)) {  // also in the database, so that whoever runs it stops
-    auto asked = runner_->queue().cancel(id, noun);
-    if (!asked) return api::problem(asked.error(), rid);
-    if (*asked) return cancelling();
-  }
-  if (local) return cancelling();
-  auto removed = attached_store()->remove_sequence(result_key(noun, id));
-  if (!removed) return api::problem(removed.error(), rid);
-  if (!*removed)
-    return api::problem(404, "Not Found", "no " + noun + " with id '" + id + "'",
-                        {Problem{"", "unknown " + noun}}, rid);
+  auto removal = jobs_.cancel_or_delete(kind, id);
+  if (!removal) return api::problem(removal.error(), rid);
+  if (*removal == JobLifecycle::Removal::cancelling)
+    return api::json_response(202, api::job_cancelling_text(id));
   HttpResponse r;
   r.status = 204;
   r.content_type.clear();

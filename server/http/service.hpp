@@ -21,6 +21,7 @@
 #include "server/http/router.hpp"
 #include "server/http/static_files.hpp"
 #include "server/jobs/evaluation_pool.hpp"
+#include "server/jobs/job_lifecycle.hpp"
 #include "server/jobs/job_registry.hpp"
 #include "server/jobs/shared_job_runner.hpp"
 #include "server/metrics.hpp"
@@ -35,15 +36,18 @@ class Service {
 
   // The store is attached once it is open; until then (and while draining) /readyz answers 503.
   // Connection threads already answer (/readyz 503) while the main thread opens the store.
-  void attach_store(api::ResourceStore* store) { store_.store(store, std::memory_order_release); }
+  void attach_store(api::ResourceStore* store) {
+    jobs_.attach_store(store);
+    store_.store(store, std::memory_order_release);
+  }
   // With a shared store (PostgreSQL): asynchronous jobs go to its queue, and `runner` claims them
   // for this replica. Before attach_store, which publishes it to the connection threads.
-  void attach_job_runner(SharedJobRunner* runner) { runner_ = runner; }
+  void attach_job_runner(SharedJobRunner* runner) { jobs_.attach_runner(runner); }
   // Brings gauges that only the caller can read (the store's pool) up to date before /metrics
   // answers. Before attach_store, like the runner.
   void on_scrape(std::function<void()> refresh) { on_scrape_ = std::move(refresh); }
   // Runs a job the runner claimed; nullptr when the pool is full.
-  std::shared_ptr<Job> start_claimed(const ClaimedJob& claimed);
+  std::shared_ptr<Job> start_claimed(const ClaimedJob& claimed) { return jobs_.start_claimed(claimed); }
   void set_readiness(Readiness r) { readiness_ = r; }
   Readiness readiness() const { return readiness_; }
 
@@ -83,33 +87,19 @@ class Service {
                              const std::string& request_id);
   // A short move is answered on the connection thread, a longer one on the pool (as evaluate).
   HttpResponse post_move(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
-  // Runs the plan's work on the pool as the asynchronous `job`; the text its result makes of the
-  // response (and whether it was cancelled) is stored under its key for GET to find: in the shared
-  // store's job queue for a shared job, else in the store. False (job forgotten) when the queue is full.
-  struct JobPlan {
-    std::string key;  // where the result is stored
-    std::function<api::Response(const api::Context&)> work;
-    std::function<std::string(const api::Response&, bool cancelled)> result;  // the stored text
-  };
-  JobPlan sequence_job(const std::shared_ptr<Job>& job, std::shared_ptr<const nlohmann::json> request,
-                       const std::string& request_id);
-  // Reads the request again (it names stored resources); an error when it no longer reads.
-  Expected<JobPlan> induction_job(const std::shared_ptr<Job>& job, const nlohmann::json& body,
-                                  const std::string& request_id);
-  bool submit_job(const std::shared_ptr<Job>& job, JobPlan plan, const std::string& request_id);
+  // What an asynchronous job of `kind` computes from its request (the lifecycle's Reader).
+  Expected<JobLifecycle::Work> job_work(Job::Kind kind, std::shared_ptr<const nlohmann::json> request,
+                                        const std::string& request_id) const;
   HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match,
                               const std::string& request_id);
-  // GET and DELETE of an asynchronous job's result: `noun` names it in messages ("sequence",
-  // "induction"), and the running job's progress says what it counts.
-  HttpResponse get_result(const RouteMatch& match, const std::string& request_id, const std::string& noun);
-  HttpResponse delete_result(const RouteMatch& match, const std::string& request_id, const std::string& noun);
+  // GET and DELETE of an asynchronous job's result.
+  HttpResponse get_result(Job::Kind kind, const RouteMatch& match, const std::string& request_id) const;
+  HttpResponse delete_result(Job::Kind kind, const RouteMatch& match, const std::string& request_id);
 
   const ServerConfig& config_;
   Metrics& metrics_;
   EvaluationPool& pool_;
-  JobRegistry& jobs_;
   std::atomic<api::ResourceStore*> store_{nullptr};
-  SharedJobRunner* runner_ = nullptr;
   std::function<void()> on_scrape_;
   TokenAuth auth_;
   CorsPolicy cors_;
@@ -117,6 +107,7 @@ class Service {
   Router router_;
   std::unique_ptr<api::ArrayTextCache> text_cache_;
   std::unique_ptr<primitives::AdaptationCache> adaptations_;
+  JobLifecycle jobs_;  // after the caches its jobs use
   std::atomic<Readiness> readiness_{Readiness::starting};
   std::atomic<std::size_t> in_flight_{0};
   std::atomic<bool> cancel_all_{false};

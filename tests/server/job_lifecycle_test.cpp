@@ -1,163 +1,268 @@
-// Asynchronous sequence jobs over HTTP: submitted ("wait": false) they answer 202 with a Location,
-// are polled while queued or running, and end as the stored result the synchronous request gives;
-// a job cancelled while queued ends with its budget cut by the cancel; a full pool is 503 +
-// Retry-After; a finished result is deleted once.
+// The asynchronous job lifecycle in-process, without HTTP: a submitted job is queued while the pool
+// is busy, runs with its progress visible, ends as the text stored under its result key, is
+// cancelled while queued or running, is refused when the pool's queue is full (leaving nothing
+// behind), and its result is deleted once. The work is the test's own, so each state is held as
+// long as the test needs it.
+#include "server/jobs/job_lifecycle.hpp"
+
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "api/problem.hpp"
 #include "support/server/in_process_server.hpp"
 
 namespace mpseq::testing {
 namespace {
 
 using nlohmann::json;
+using server::Job;
+using server::JobLifecycle;
 
-// The example request (stone 4 to field 2, seed 7) against the uploaded tic-tac-toe example.
-json move_request(bool wait) {
-  json r = json::parse(source_file("examples/tictactoe/requests/stone4_field2.json"));
-  r["wait"] = wait;
-  return r;
-}
+// Work the test steers: it counts `evaluations` into the job's progress, then waits until released
+// (or cancelled), and answers `answer` (a 499 problem when cancelled).
+struct SteeredWork {
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool started = false;
+  bool released = false;
+  std::uint64_t evaluations = 0;
+  api::Response answer = api::json_response(200, R"({"status":"solved","draws":1})");
 
-class JobLifecycle : public ::testing::Test {
- protected:
-  void SetUp() override { ASSERT_EQ(server_.upload_tictactoe(), ""); }
-
-  // Submits the request without waiting: its Location.
-  std::string submit() {
-    auto r = client_.Post("/v1/sequences", move_request(false).dump(), "application/json");
-    EXPECT_TRUE(r);
-    if (!r) return {};
-    EXPECT_EQ(r->status, 202) << r->body;
-    const auto body = json::parse(r->body);
-    EXPECT_EQ(body["status"], "queued");
-    EXPECT_EQ(r->get_header_value("Location"), "/v1/sequences/" + body["id"].get<std::string>());
-    return r->get_header_value("Location");
-  }
-  json get(const std::string& location) {
-    auto r = client_.Get(location);
-    EXPECT_TRUE(r);
-    if (!r) return {};
-    EXPECT_EQ(r->status, 200) << r->body;
-    return json::parse(r->body, nullptr, false);
-  }
-  // Polls until the job has left "queued", "running" and "cancelling" (or a minute passed: a hang
-  // fails here rather than blocking the suite).
-  json finished(const std::string& location) {
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
-    for (;;) {
-      auto body = get(location);
-      const auto status = body.value("status", "");
-      if (status != "queued" && status != "running" && status != "cancelling") return body;
-      if (std::chrono::steady_clock::now() > give_up) {
-        ADD_FAILURE() << "still " << status;
-        return body;
+  JobLifecycle::Work work() {
+    return [this](const api::Context& context) {
+      {
+        std::unique_lock lock(mutex);
+        if (context.progress) *context.progress = evaluations;
+        started = true;
+        changed.notify_all();
+        // The cancel flag is not a condition variable: look at it often.
+        while (!released && !(context.cancel && *context.cancel))
+          changed.wait_for(lock, std::chrono::milliseconds(1));
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+      if (context.cancel && *context.cancel)
+        return api::problem(499, "Client Closed Request", "cancelled", {}, "test");
+      return answer;
+    };
   }
-
-  InProcessServer server_;
-  httplib::Client client_ = server_.client();
+  void release() {
+    std::lock_guard lock(mutex);
+    released = true;
+    changed.notify_all();
+  }
+  // Waits until the work runs on the pool (or a minute passed: a hang fails rather than blocks).
+  bool wait_started() {
+    std::unique_lock lock(mutex);
+    return changed.wait_for(lock, std::chrono::minutes(1), [this] { return started; });
+  }
 };
 
-TEST_F(JobLifecycle, ASubmittedJobEndsAsTheSynchronousAnswer) {
-  const auto location = submit();
-  ASSERT_FALSE(location.empty());
-  const auto result = finished(location);
-  EXPECT_EQ(result["id"], location.substr(location.rfind('/') + 1));
-  ASSERT_EQ(result["status"], "solved") << result.dump();
-  auto sync = client_.Post("/v1/sequences", move_request(true).dump(), "application/json");
-  ASSERT_TRUE(sync);
-  ASSERT_EQ(sync->status, 201) << sync->body;
-  const auto expected = json::parse(sync->body);
-  EXPECT_NE(expected["id"], result["id"]);
-  // Everything but the id and the time it took: the same seed, the same sequences.
-  for (const char* member : {"status", "seed", "draws", "sequences"}) {
-    ASSERT_TRUE(expected.contains(member)) << member;
-    EXPECT_TRUE(result[member] == expected[member]) << member << " differs";
+class JobLifecycleTest : public ::testing::Test {
+ protected:
+  JobLifecycleTest() { jobs_.attach_store(&store_); }
+  ~JobLifecycleTest() override {
+    steered_.release();
+    gate_.open();
+    jobs_.cancel_all();
+    pool_.shutdown();
   }
-  EXPECT_EQ(result["stats"]["evaluations"], expected["stats"]["evaluations"]);
-  // And the synchronous answer is stored under its own Location.
-  EXPECT_EQ(get(sync->get_header_value("Location"))["id"], json::parse(sync->body)["id"]);
-}
 
-TEST_F(JobLifecycle, AJobWaitsInTheQueueWhileThePoolIsBusy) {
-  PoolGate gate;
-  ASSERT_TRUE(server_.block_pool(gate, /*queue_too=*/false));
-  const auto location = submit();
-  auto r = client_.Get(location);
-  ASSERT_TRUE(r);
-  EXPECT_EQ(json::parse(r->body)["status"], "queued");
-  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
-  EXPECT_EQ(r->get_header_value("Cache-Control"), "no-store");
-  gate.open();
-  EXPECT_EQ(finished(location)["status"], "solved");
-}
-
-TEST_F(JobLifecycle, AJobCancelledWhileQueuedEndsCancelled) {
-  PoolGate gate;
-  ASSERT_TRUE(server_.block_pool(gate, /*queue_too=*/false));
-  const auto location = submit();
-  auto r = client_.Delete(location);
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 202) << r->body;
-  EXPECT_EQ(json::parse(r->body)["status"], "cancelling");
-  EXPECT_EQ(get(location)["status"], "cancelling");
-  gate.open();
-  // A cancelled search is a result: its budget ran out, by the caller's cancel, with nothing found.
-  const auto result = finished(location);
-  EXPECT_EQ(result["status"], "budget_exhausted") << result.dump().substr(0, 2000);
-  EXPECT_EQ(result["bound"], "cancelled");
-  EXPECT_EQ(result["draws"], 0);
-  EXPECT_TRUE(result["sequences"].empty());
-}
-
-TEST_F(JobLifecycle, AFullPoolIs503WithRetryAfter) {
-  {
-    PoolGate gate;
-    ASSERT_TRUE(server_.block_pool(gate));
-    for (const bool wait : {false, true}) {
-      auto r = client_.Post("/v1/sequences", move_request(wait).dump(), "application/json");
-      ASSERT_TRUE(r);
-      EXPECT_EQ(r->status, 503) << r->body;
-      EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
-      EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  Expected<JobLifecycle::Submitted> submit(Job::Kind kind = Job::Kind::sequence) {
+    return jobs_.submit(kind, std::make_shared<const json>(json{{"n", 1}}), "rid");
+  }
+  // Polls until the job has ended (or a minute passed): what its id then finds.
+  Expected<JobLifecycle::Found> ended(Job::Kind kind, const std::string& id) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+    for (;;) {
+      auto found = jobs_.find(kind, id);
+      if (!found || found->ended() || std::chrono::steady_clock::now() > give_up) return found;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
-  server_.wait_until_idle();
-  const auto location = submit();
-  EXPECT_EQ(finished(location)["status"], "solved") << "a refused job leaves nothing behind";
+
+  server::Metrics metrics_;
+  server::EvaluationPool pool_{1, 1};
+  server::JobRegistry registry_;
+  api::MemoryResourceStore store_;
+  SteeredWork steered_;
+  PoolGate gate_;
+  std::atomic<int> reads_{0};
+  Expected<JobLifecycle::Work> next_read_ = steered_.work();
+  JobLifecycle jobs_{pool_,
+                     registry_,
+                     metrics_,
+                     [this](Job::Kind, std::shared_ptr<const json> request, const std::string&) {
+                       ++reads_;
+                       EXPECT_EQ((*request)["n"], 1);
+                       return next_read_;
+                     },
+                     {}};
+};
+
+TEST_F(JobLifecycleTest, ASubmittedJobEndsAsItsAnswerStoredWithItsId) {
+  auto submitted = submit();
+  ASSERT_TRUE(submitted) << submitted.error().message;
+  EXPECT_EQ(submitted->status, "queued");
+  EXPECT_EQ(submitted->progress.count, 0u);
+  EXPECT_EQ(reads_, 1);
+  steered_.release();
+  auto found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found) << found.error().message;
+  ASSERT_TRUE(found->ended()) << found->status;
+  const json expected = {{"id", submitted->id}, {"status", "solved"}, {"draws", 1}};
+  EXPECT_EQ(json::parse(found->result), expected);
+  EXPECT_EQ(found->result.rfind("{\"id\":", 0), 0u) << "the id comes first: " << found->result;
+  auto stored = store_.sequence(submitted->id);
+  ASSERT_TRUE(stored && *stored);
+  EXPECT_EQ(**stored, found->result);
+  EXPECT_EQ(jobs_.active(), 0u);
 }
 
-TEST_F(JobLifecycle, AFinishedResultIsDeletedOnce) {
-  const auto location = submit();
-  ASSERT_EQ(finished(location)["status"], "solved");
-  auto r = client_.Delete(location);
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 204);
-  for (int k = 0; k < 2; ++k) {
-    r = k == 0 ? client_.Get(location) : client_.Delete(location);
-    ASSERT_TRUE(r);
-    EXPECT_EQ(r->status, 404) << r->body;
-    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
-  }
+TEST_F(JobLifecycleTest, AJobIsQueuedWhileThePoolIsBusyThenRunsWithItsProgress) {
+  ASSERT_TRUE(pool_.try_submit(gate_.task()));
+  steered_.evaluations = 42;
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  auto found = jobs_.find(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found);
+  EXPECT_EQ(found->status, "queued");
+  EXPECT_EQ(jobs_.active(), 1u);
+  gate_.open();
+  ASSERT_TRUE(steered_.wait_started());
+  found = jobs_.find(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found);
+  EXPECT_EQ(found->status, "running");
+  EXPECT_EQ(found->progress.count, 42u);
+  EXPECT_EQ(api::job_status_text(submitted->id, found->status, found->progress),
+            json({{"id", submitted->id}, {"status", "running"}, {"progress", {{"evaluations", 42}}}}).dump());
+  steered_.release();
+  found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found && found->ended());
 }
 
-TEST_F(JobLifecycle, AnUnknownJobIsA404) {
-  for (const char* id : {"0123456789abcdef0123456789abcdef", "nothing"}) {
-    auto r = client_.Get(std::string("/v1/sequences/") + id);
-    ASSERT_TRUE(r);
-    EXPECT_EQ(r->status, 404);
-    r = client_.Delete(std::string("/v1/sequences/") + id);
-    ASSERT_TRUE(r);
-    EXPECT_EQ(r->status, 404);
-  }
+TEST_F(JobLifecycleTest, AJobCancelledWhileQueuedNeverRunsItsWorkToTheEnd) {
+  ASSERT_TRUE(pool_.try_submit(gate_.task()));
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  auto removal = jobs_.cancel_or_delete(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(removal);
+  EXPECT_EQ(*removal, JobLifecycle::Removal::cancelling);
+  EXPECT_EQ(jobs_.find(Job::Kind::sequence, submitted->id)->status, "cancelling");
+  gate_.open();
+  auto found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found && found->ended());
+  const json expected = {{"id", submitted->id}, {"status", "cancelled"}, {"progress", {{"evaluations", 0}}}};
+  EXPECT_EQ(json::parse(found->result), expected);
+  EXPECT_NE(metrics_.serialize().find("kind=\"sequence\",outcome=\"cancelled\"} 1"), std::string::npos);
+}
+
+TEST_F(JobLifecycleTest, ARunningJobStopsWhenCancelledAndKeepsItsProgress) {
+  steered_.evaluations = 7;
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(steered_.wait_started());
+  ASSERT_EQ(*jobs_.cancel_or_delete(Job::Kind::sequence, submitted->id), JobLifecycle::Removal::cancelling);
+  // Not released: only the cancel ends the work.
+  auto found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found && found->ended());
+  EXPECT_EQ(json::parse(found->result)["status"], "cancelled");
+  EXPECT_EQ(json::parse(found->result)["progress"]["evaluations"], 7);
+}
+
+TEST_F(JobLifecycleTest, AFullQueueRefusesTheJobAndKeepsNothingOfIt) {
+  ASSERT_TRUE(pool_.try_submit(gate_.task()));  // the thread
+  ASSERT_TRUE(pool_.try_submit(gate_.task()));  // the one queue slot
+  auto refused = submit();
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::unavailable);
+  EXPECT_EQ(api::problem(refused.error(), "rid").status, 503);
+  EXPECT_EQ(jobs_.active(), 0u);
+  EXPECT_NE(metrics_.serialize().find("kind=\"sequence\",outcome=\"rejected\"} 1"), std::string::npos);
+  gate_.open();
+  steered_.release();
+  // Once the pool is free the same job is taken.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while ((pool_.queued() > 0 || pool_.running() > 0) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  auto accepted = submit();
+  ASSERT_TRUE(accepted) << accepted.error().message;
+  EXPECT_TRUE(ended(Job::Kind::sequence, accepted->id)->ended());
+}
+
+TEST_F(JobLifecycleTest, AStoredResultIsDeletedOnce) {
+  steered_.release();
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(ended(Job::Kind::sequence, submitted->id)->ended());
+  auto removal = jobs_.cancel_or_delete(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(removal);
+  EXPECT_EQ(*removal, JobLifecycle::Removal::deleted);
+  EXPECT_FALSE(store_.sequence(submitted->id).value());
+  auto found = jobs_.find(Job::Kind::sequence, submitted->id);
+  ASSERT_FALSE(found);
+  EXPECT_EQ(found.error().code, ErrorCode::not_found);
+  EXPECT_EQ(found.error().message, "no sequence with id '" + submitted->id + "'");
+  auto again = jobs_.cancel_or_delete(Job::Kind::sequence, submitted->id);
+  ASSERT_FALSE(again);
+  EXPECT_EQ(again.error().code, ErrorCode::not_found);
+}
+
+TEST_F(JobLifecycleTest, ARequestThatDoesNotReadIsRefusedBeforeAJobExists) {
+  next_read_ = Error::invalid("no such library", {Problem{"/library", "unknown library"}});
+  auto refused = submit(Job::Kind::induction);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().message, "no such library");
+  EXPECT_EQ(jobs_.active(), 0u);
+  EXPECT_EQ(pool_.queued() + pool_.running(), 0u);
+}
+
+TEST_F(JobLifecycleTest, AnInductionEndsFinishedUnderItsOwnKeyAndIsNoSequence) {
+  steered_.answer = api::json_response(200, R"({"stored":false,"text":"S -> a"})");
+  auto submitted = submit(Job::Kind::induction);
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(steered_.wait_started());
+  EXPECT_EQ(jobs_.find(Job::Kind::induction, submitted->id)->status, "running");
+  steered_.release();
+  auto found = ended(Job::Kind::induction, submitted->id);
+  ASSERT_TRUE(found && found->ended());
+  const json expected = {
+      {"id", submitted->id}, {"status", "finished"}, {"stored", false}, {"text", "S -> a"}};
+  EXPECT_EQ(json::parse(found->result), expected);
+  EXPECT_TRUE(store_.sequence(JobLifecycle::result_key(Job::Kind::induction, submitted->id)).value());
+  auto as_sequence = jobs_.find(Job::Kind::sequence, submitted->id);
+  ASSERT_FALSE(as_sequence);
+  EXPECT_EQ(as_sequence.error().code, ErrorCode::not_found);
+}
+
+TEST_F(JobLifecycleTest, WorkThatThrowsEndsTheJobFailedWithAProblem) {
+  next_read_ =
+      JobLifecycle::Work([](const api::Context&) -> api::Response { throw std::runtime_error("boom"); });
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  auto found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found && found->ended());
+  const auto result = json::parse(found->result);
+  EXPECT_EQ(result["status"], "failed");
+  EXPECT_EQ(result["error"]["status"], 500);
+  EXPECT_EQ(result["error"]["detail"], "the sequence failed unexpectedly");
+}
+
+TEST_F(JobLifecycleTest, CancelAllStopsARunningJob) {
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(steered_.wait_started());
+  jobs_.cancel_all();
+  auto found = ended(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(found && found->ended());
+  EXPECT_EQ(json::parse(found->result)["status"], "cancelled");
+  EXPECT_EQ(jobs_.active(), 0u);
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+#pragma once
+// The documents of an asynchronous job (docs/api.md § GET /v1/sequences/{id}, § GET
+// /v1/grammars/induce/{id}): its status and progress while it waits or runs, and the text stored as
+// its result once it ends. A transport answers them as they are; the job lifecycle
+// (server/jobs/job_lifecycle.hpp) stores them.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "api/handler.hpp"
+
+namespace mpseq::api {
+
+enum class JobKind { sequence, induction };
+
+// What a job has done so far: evaluations of a sequence; proposals and the best score so far of an
+// induction (none before its first).
+struct JobProgress {
+  JobKind kind = JobKind::sequence;
+  std::uint64_t count = 0;
+  std::optional<double> best_score;
+};
+
+// {"id", "progress", "status"}: a job that has not ended ("queued", "running", "cancelling").
+std::string job_status_text(const std::string& id, std::string_view status, const JobProgress& progress);
+// {"id", "status": "cancelling"}: the answer to a cancel.
+std::string job_cancelling_text(const std::string& id);
+// {"id", "status": "failed", "error": <problem>}: a job whose request no longer reads.
+std::string job_failed_text(const std::string& id, const Response& problem);
+
+// What is stored under `id` for the handler's `answer`: a success is the answer with "id" in front
+// (an induction's also with "status": "finished"); a failure is {"id", "status": "cancelled",
+// "progress"} when the job was cancelled, else the failed document.
+std::string stored_result_text(const std::string& id, const Response& answer, bool cancelled,
+                               const JobProgress& progress);
+
+// A JSON object's text with "id" added as its first member, without parsing it again: the text can
+// be large (trajectories), and parsing it only to add one member would cost more than the evaluation.
+std::string with_id(const std::string& object, const std::string& id);
+
+}  // namespace mpseq::api
