@@ -3,10 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "api/json_writer.hpp"
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
@@ -153,6 +155,47 @@ TEST(SequenceApi, OnlyAStoredLibrarysAdaptationsAreKept) {
   const auto second = cache.stats();
   EXPECT_EQ(second.misses, first.misses) << "the same stored request again adapted something anew";
   EXPECT_GT(second.hits, first.hits);
+}
+
+// The handler's options change where the answer goes and how far a first attempt may run, never
+// its bytes: written into a caller's writer, or within a trial it does not outgrow, it is the same
+// text; a trial it outgrows answers nothing and writes nothing.
+TEST(SequenceApi, TheAnswersOptionsLeaveItsBytesAlone) {
+  json body = scene_request(0.72, 0.30, 0.50, -0.30);
+  body["options"]["report_elapsed"] = false;
+  auto resolved = sequence_request_from_json(body, Context{});
+  ASSERT_TRUE(resolved) << resolved.error().message;
+  const auto plain = answer_sequence(*resolved, Context{}, "r");
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 200) << plain->body;
+  EXPECT_EQ(plain->outcome, "solved");
+
+  JsonWriter into(64);
+  const auto written = answer_sequence(*resolved, Context{}, "r", {&into, std::nullopt});
+  ASSERT_TRUE(written);
+  EXPECT_EQ(written->status, 200);
+  EXPECT_TRUE(written->body.empty()) << "the text went into the caller's writer, not the body";
+  EXPECT_EQ(written->outcome, plain->outcome);
+  EXPECT_EQ(into.take(), plain->body);
+
+  const auto roomy = answer_sequence(*resolved, Context{}, "r", {nullptr, TrialLimits{100000, 1e9}});
+  ASSERT_TRUE(roomy) << "the scene takes far fewer than 100 000 evaluations";
+  EXPECT_EQ(roomy->body, plain->body);
+
+  JsonWriter untouched(64);
+  EXPECT_FALSE(answer_sequence(*resolved, Context{}, "r", {&untouched, TrialLimits{1, 1e9}}))
+      << "the scene takes more than one evaluation";
+  EXPECT_TRUE(untouched.take().empty());
+
+  // A bound of the request's own, below the trial's, is its answer within the trial as without it.
+  body["options"]["max_evaluations"] = 2;
+  auto bounded = sequence_request_from_json(body, Context{});
+  ASSERT_TRUE(bounded) << bounded.error().message;
+  const auto own = answer_sequence(*bounded, Context{}, "r");
+  const auto tried = answer_sequence(*bounded, Context{}, "r", {nullptr, TrialLimits{64, 1e9}});
+  ASSERT_TRUE(own && tried);
+  EXPECT_EQ(json::parse(own->body)["status"], "budget_exhausted") << own->body;
+  EXPECT_EQ(tried->body, own->body);
 }
 
 TEST(SequenceApi, UnsolvableIsAResultWithItsReason) {
