@@ -43,10 +43,10 @@ struct Response {
   std::string outcome;
 };
 
-// Resolves stored grammars and libraries by id or name. The server backs it with the store;
-// the CLI has none (requests then carry their resources inline). A null pointer: there is no such
-// resource; an `unavailable` error: the store cannot say now (a shared store away), so a request
-// naming it is answered 503 + Retry-After rather than a final 422.
+// Resolves stored grammars and libraries by id or name. The server backs it with the store; the
+// CLI with the files a command names, parsed once, each under its path. A null pointer: there is no
+// such resource; an `unavailable` error: the store cannot say now (a shared store away), so a
+// request naming it is answered 503 + Retry-After rather than a final 422.
 class Catalog {
  public:
   virtual ~Catalog() = default;

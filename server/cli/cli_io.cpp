@@ -27,6 +27,13 @@ Expected<std::string> read_input_file(const std::string& path) {
   return data;
 }
 
+Error in_file(const std::string& path, Error error) {
+  for (auto& p : error.problems)
+    p.where = path + (p.where.empty() ? "" : (p.where[0] == '/' ? "#" : ":") + p.where);
+  error.message = path + ": " + error.message;
+  return error;
+}
+
 int emit(const api::Response& response) {
   if (response.status >= 200 && response.status < 300) {
     std::cout << response.body << '\n';

@@ -1,18 +1,16 @@
 // mpseq sequence --grammar G --library L --request R: the sequence handler over files. The grammar
-// (notation or JSON) and library are put into the request, which may then leave them out; so are
-// --include and the trajectory flags (the request's "include" and options.trajectory), which the
-// handler reads and checks as it reads a request's own.
+// (notation, NLTK or JSON) and library are read into the command's catalog and named in the request,
+// which may then leave them out; --include and the trajectory flags become the request's "include"
+// and options.trajectory, which the handler reads and checks as it reads a request's own.
+#include "server/cli/sequence_command.hpp"
+
 #include <memory>
-#include <optional>
-#include <string>
-#include <vector>
+#include <utility>
 
-#include <nlohmann/json.hpp>
-
-#include "api/grammar_json.hpp"
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
 #include "api/sequence_handler.hpp"
+#include "api/sequence_json.hpp"
 #include "engine/evaluation/request.hpp"
 #include "server/cli/cli_io.hpp"
 #include "server/cli/commands.hpp"
@@ -20,15 +18,6 @@
 namespace mpseq::cli {
 
 namespace {
-
-struct SequenceArgs {
-  std::string grammar, library, request;
-  std::vector<std::string> include;
-  std::optional<int> samples;
-  std::vector<double> phases;
-  std::optional<double> duration, rate;
-  bool mean_only = false;
-};
 
 // The flags as the request's members, over what the request file says.
 void put_answer_flags(const SequenceArgs& args, nlohmann::json& body) {
@@ -55,50 +44,40 @@ void put_answer_flags(const SequenceArgs& args, nlohmann::json& body) {
   options["trajectory"] = std::move(trajectory);
 }
 
-// Problems of a file, located in it ("tictactoe.grammar:3:5").
-Error in_file(const std::string& path, Error error) {
-  for (auto& p : error.problems)
-    p.where = path + (p.where.empty() ? "" : (p.where[0] == '/' ? "#" : ":") + p.where);
-  error.message = path + ": " + error.message;
-  return error;
-}
-
 int run_sequence(const SequenceArgs& args) {
-  auto request_text = read_input_file(args.request);
-  if (!request_text) return emit_error(request_text.error());
-  auto body = api::parse_json_body(*request_text);
-  if (!body) return emit_error(in_file(args.request, body.take_error()));
-  if (!body->is_object()) return emit_error(Error::at(args.request, "a sequence request is a JSON object"));
-
-  if (!args.grammar.empty()) {
-    auto text = read_input_file(args.grammar);
-    if (!text) return emit_error(text.error());
-    // Checked here so its problems point into the grammar file rather than into the request.
-    if (auto grammar = api::load_grammar(*text); !grammar)
-      return emit_error(in_file(args.grammar, grammar.take_error()));
-    if (api::detect_grammar_format(*text) == api::GrammarFormat::json) {
-      auto json = api::parse_json_body(*text);
-      if (!json) return emit_error(in_file(args.grammar, json.take_error()));
-      (*body)["grammar"] = std::move(json).value();
-    } else {
-      (*body)["grammar"] = std::move(text).value();
-    }
-  }
-  if (!args.library.empty()) {
-    auto text = read_input_file(args.library);
-    if (!text) return emit_error(text.error());
-    auto json = api::parse_json_body(*text);
-    if (!json) return emit_error(in_file(args.library, json.take_error()));
-    (*body)["library"] = std::move(json).value();
-  }
-  put_answer_flags(args, *body);
-  const api::Context context;
-  auto resolved = api::sequence_request_from_json(*body, context);
-  if (!resolved) return emit(api::problem(resolved.error(), ""));
-  return emit(*api::answer_sequence(*resolved, context, ""));
+  auto files = read_sequence_files(args);
+  if (!files) return emit_error(files.error());
+  return emit(answer_sequence_files(files->body, files->catalog));
 }
 
 }  // namespace
+
+Expected<SequenceFiles> read_sequence_files(const SequenceArgs& args) {
+  auto request_text = read_input_file(args.request);
+  if (!request_text) return request_text.take_error();
+  auto body = api::parse_json_body(*request_text);
+  if (!body) return in_file(args.request, body.take_error());
+  if (!body->is_object()) return Error::at(args.request, "a sequence request is a JSON object");
+  SequenceFiles files{{}, std::move(body).value()};
+  // The grammar first, so its problems are the ones reported when both files have some.
+  if (!args.grammar.empty()) {
+    if (auto added = files.catalog.add_grammar(args.grammar); !added) return added.error();
+    files.body["grammar"] = args.grammar;
+  }
+  if (!args.library.empty()) {
+    if (auto added = files.catalog.add_library(args.library); !added) return added.error();
+    files.body["library"] = args.library;
+  }
+  put_answer_flags(args, files.body);
+  return std::move(files);
+}
+
+api::Response answer_sequence_files(const nlohmann::json& body, const api::Catalog& catalog) {
+  const api::Context context{&catalog};
+  auto resolved = api::sequence_request_from_json(body, context);
+  if (!resolved) return api::problem(resolved.error(), "");
+  return *api::answer_sequence(*resolved, context, "");
+}
 
 void add_sequence(CLI::App& app, int& status) {
   auto args = std::make_shared<SequenceArgs>();
