@@ -1,6 +1,7 @@
 #pragma once
-// The CLI is a thin transport: each subcommand reads its files, builds an api::Request, calls the
-// same handler the HTTP route calls, and prints the response. One file per subcommand.
+// The CLI is a thin transport: each subcommand reads its files once, hands what it read to the same
+// api handler the HTTP route calls (`sequence` through a catalog of its files, as the server resolves
+// stored resources), and prints the response. One file per subcommand.
 #include <CLI/CLI.hpp>
 
 namespace mpseq::cli {
