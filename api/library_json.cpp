@@ -1,12 +1,17 @@
 #include "api/library_json.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <set>
 #include <string>
 #include <utility>
 
 #include "api/json_body.hpp"
+#include "api/json_writer.hpp"
 #include "api/resource_handlers.hpp"
 #include "engine/primitives/basis.hpp"
 #include "engine/primitives/covariance.hpp"
@@ -306,6 +311,184 @@ Expected<primitives::PrimitivePtr> dmp_from_json(const json& j, int dims, const 
   return primitives::PrimitivePtr(std::move(dmp).value());
 }
 
+// The canonical text written as dump() writes library_to_json's tree (compact, members in std::map
+// order, the key order below), without building the tree: an inline library's content id is computed
+// for every request that carries one. Numbers are nlohmann's own text (grisu2, "1.0" for integral
+// values), since any other shortest form differs from it in some digits and would change every id.
+class CanonicalText : public JsonWriter {
+ public:
+  using JsonWriter::JsonWriter;
+  using JsonWriter::value;
+  void value(double d) {
+    char text[kRoom];
+    raw({text, static_cast<std::size_t>(write_number(text, d) - text)});
+  }
+  void vector(const Eigen::VectorXd& v) {
+    numbers(
+        v.size(), [&v](Eigen::Index i) { return v[i]; },
+        [](Eigen::Index, double) { return std::string_view(); }, [](Eigen::Index, Written) {});
+  }
+  // [[...], ...] of a covariance: an entry below the diagonal reuses its mirror's text, so a
+  // symmetric matrix formats each number once. ProMP::create and DMP::create store covariances
+  // symmetric bit for bit; the bits are compared anyway, so the text stays dump()'s for any matrix.
+  void matrix(const Eigen::MatrixXd& m);
+
+ private:
+  // Room for one number: to_chars asks for 23 bytes after the sign, dump() gives it 64.
+  static constexpr std::size_t kRoom = 64;
+  static char* write_number(char* o, double d) {
+    if (std::isfinite(d)) return nlohmann::detail::to_chars(o, o + kRoom, d);
+    std::memcpy(o, "null", 4);
+    return o + 4;
+  }
+  struct Written {  // a number's text in its row's
+    std::uint32_t at = 0;
+    std::uint32_t length = 0;
+  };
+  // "[a,b,...]" of n numbers, at(i) the i-th, written in place in row_ (room for the longest number
+  // each) and appended at once. reuse(i, v) gives the text already in text() for entry i, or none;
+  // wrote(i, w) learns where entry i's own text went, in this row's text.
+  template <class At, class Reuse, class Wrote>
+  void numbers(Eigen::Index n, At at, Reuse reuse, Wrote wrote);
+
+  std::string row_;
+  std::vector<Written> upper_;       // the text of each entry above a covariance's diagonal
+  std::vector<std::size_t> row_at_;  // where each of its rows' text starts in text()
+};
+
+template <class At, class Reuse, class Wrote>
+void CanonicalText::numbers(Eigen::Index n, At at, Reuse reuse, Wrote wrote) {
+  row_.resize(2 + static_cast<std::size_t>(n) * (kRoom + 1));
+  char* const begin = row_.data();
+  char* o = begin;
+  *o++ = '[';
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (i > 0) *o++ = ',';
+    const double v = at(i);
+    if (const std::string_view same = reuse(i, v); !same.empty()) {
+      std::memcpy(o, same.data(), same.size());
+      o += same.size();
+      continue;
+    }
+    char* const number = o;
+    o = write_number(o, v);
+    wrote(i, Written{static_cast<std::uint32_t>(number - begin), static_cast<std::uint32_t>(o - number)});
+  }
+  *o++ = ']';
+  raw({begin, static_cast<std::size_t>(o - begin)});
+}
+
+void CanonicalText::matrix(const Eigen::MatrixXd& m) {
+  const Eigen::Index rows = m.rows(), cols = m.cols();
+  const bool square = rows == cols && rows > 1;
+  // Upper-triangle index of (r, c), c > r, row by row.
+  const auto upper_index = [rows](Eigen::Index r, Eigen::Index c) {
+    return static_cast<std::size_t>(r * rows - r * (r + 1) / 2 + (c - r - 1));
+  };
+  if (square) {
+    upper_.resize(static_cast<std::size_t>(rows * (rows - 1) / 2));
+    row_at_.resize(static_cast<std::size_t>(rows));
+  }
+  begin_array();
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const auto reuse = [&](Eigen::Index c, double v) -> std::string_view {
+      if (!square || c >= r || std::bit_cast<std::uint64_t>(v) != std::bit_cast<std::uint64_t>(m(c, r)))
+        return {};
+      const Written mirror = upper_[upper_index(c, r)];
+      return {text().data() + row_at_[static_cast<std::size_t>(c)] + mirror.at, mirror.length};
+    };
+    const auto wrote = [&](Eigen::Index c, Written w) {
+      if (square && c > r) upper_[upper_index(r, c)] = w;
+    };
+    const std::size_t before = text().size();
+    numbers(
+        cols, [&m, r](Eigen::Index c) { return m(r, c); }, reuse, wrote);
+    if (square) row_at_[static_cast<std::size_t>(r)] = before + (r > 0 ? 1 : 0);  // after the ','
+  }
+  end_array();
+}
+
+void write_basis(CanonicalText& out, const primitives::GaussianBasis& basis) {
+  out.begin_object();
+  out.key("n");
+  out.value(basis.n);
+  out.key("overlap");
+  out.value(basis.overlap);
+  out.end_object();
+}
+
+void write_noise(CanonicalText& out, const Eigen::VectorXd& noise) {
+  if (noise.size() > 0 && (noise.array() == noise[0]).all())
+    out.value(noise[0]);
+  else
+    out.vector(noise);
+}
+
+// The members of primitive_to_json, in its tree's (sorted) order.
+void write_primitive(CanonicalText& out, const primitives::Primitive& primitive) {
+  out.begin_object();
+  if (const auto* promp = dynamic_cast<const primitives::ProMP*>(&primitive)) {
+    out.key("basis");
+    write_basis(out, promp->basis());
+    out.key("cov");
+    out.matrix(promp->cov());
+    out.key("mean");
+    out.vector(promp->mean());
+    out.key("noise");
+    write_noise(out, promp->noise());
+    out.key("type");
+    out.value("promp");
+  } else if (const auto* dmp = dynamic_cast<const primitives::DMP*>(&primitive)) {
+    const auto region = [&out](const primitives::Gaussian& g) {
+      out.begin_object();
+      out.key("cov");
+      out.matrix(g.cov);
+      out.key("mean");
+      out.vector(g.mean);
+      out.end_object();
+    };
+    out.key("basis");
+    write_basis(out, dmp->basis());
+    out.key("gains");
+    out.begin_object();
+    out.key("alpha_phase");
+    out.value(dmp->gains().alpha_phase);
+    out.key("damping");
+    out.value(dmp->gains().damping);
+    out.key("stiffness");
+    out.value(dmp->gains().stiffness);
+    out.end_object();
+    out.key("goal");
+    region(dmp->goal());
+    out.key("noise");
+    write_noise(out, dmp->noise());
+    out.key("start");
+    region(dmp->start());
+    out.key("type");
+    out.value("dmp");
+    out.key("weights");
+    out.vector(dmp->weights());
+  } else {
+    out.key("type");
+    out.value(primitive.type());
+  }
+  out.end_object();
+}
+
+// About the canonical text's length: 24 bytes a number, so the text is written without regrowing.
+std::size_t canonical_size_hint(const primitives::Library& library) {
+  std::size_t numbers = 0;
+  for (const auto& [name, primitive] : library.primitives) {
+    if (const auto* promp = dynamic_cast<const primitives::ProMP*>(primitive.get()))
+      numbers += static_cast<std::size_t>(promp->cov().size() + promp->mean().size() + promp->noise().size());
+    else if (const auto* dmp = dynamic_cast<const primitives::DMP*>(primitive.get()))
+      numbers += static_cast<std::size_t>(dmp->weights().size() +
+                                          2 * (dmp->goal().cov.size() + dmp->goal().mean.size()) +
+                                          dmp->noise().size());
+  }
+  return 256 + 64 * library.primitives.size() + 24 * numbers;
+}
+
 }  // namespace
 
 bool read_number(const json& j, const std::string& pointer, double& out, std::vector<Problem>& problems) {
@@ -509,7 +692,23 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const jso
 }
 
 std::string canonical_library_text(const primitives::Library& library) {
-  return library_to_json(library).dump(-1, ' ', false, json::error_handler_t::replace);
+  CanonicalText out(canonical_size_hint(library));
+  out.begin_object();
+  out.key("dims");
+  out.begin_array();
+  for (const auto& d : library.dims) out.value(d);
+  out.end_array();
+  out.key("name");
+  out.value(library.name);
+  out.key("primitives");
+  out.begin_object();
+  for (const auto& [name, primitive] : library.primitives) {
+    out.key(name);
+    write_primitive(out, *primitive);
+  }
+  out.end_object();
+  out.end_object();
+  return out.take();
 }
 
 std::string library_content_id(const primitives::Library& library) {

@@ -25,8 +25,9 @@ Expected<std::shared_ptr<const primitives::Library>> library_from_json(const nlo
 
 // The canonical form: keys sorted, noise a number when equal for every dimension, else one per dimension.
 nlohmann::json library_to_json(const primitives::Library& library);
-// The canonical form as compact text (what the store keeps), and the library's content id: the
-// SHA-256 (hex) of that text, the id the store keeps the library under.
+// The canonical form as compact text (what the store keeps): byte for byte what dump() writes of
+// library_to_json's tree, written without building it. The library's content id: the SHA-256 (hex)
+// of that text, the id the store keeps the library under.
 std::string canonical_library_text(const primitives::Library& library);
 std::string library_content_id(const primitives::Library& library);
 

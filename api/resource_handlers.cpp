@@ -32,18 +32,20 @@ Expected<nlohmann::json> json_upload(ResourceKind kind, std::string_view body) {
   return json;
 }
 
-Expected<StoredResource> finish(ResourceKind kind, std::string name, nlohmann::json canonical_json) {
+Expected<StoredResource> finish(ResourceKind kind, std::string name, std::string canonical) {
   StoredResource r;
   r.kind = kind;
   r.name = std::move(name);
-  r.canonical = canonical_json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  r.canonical = std::move(canonical);
   r.id = sha256_hex(r.canonical);
   return r;
 }
 
 Expected<StoredResource> grammar_record(Expected<std::shared_ptr<const grammar::Grammar>> grammar) {
   if (!grammar) return grammar.take_error();
-  auto record = finish(ResourceKind::grammar, (*grammar)->name(), grammar_to_json((*grammar)->spec()));
+  auto record = finish(
+      ResourceKind::grammar, (*grammar)->name(),
+      grammar_to_json((*grammar)->spec()).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   if (record) record->grammar = *grammar;
   return record;
 }
@@ -56,7 +58,7 @@ Expected<StoredResource> build_grammar(std::string_view document) {
 Expected<StoredResource> build_library(const nlohmann::json& json) {
   auto model = library_model_from_json(json);
   if (!model) return model.take_error();
-  auto record = finish(ResourceKind::library, model->name, library_to_json(*model));
+  auto record = finish(ResourceKind::library, model->name, canonical_library_text(*model));
   if (record) record->library = primitives::prepare(std::move(model).value(), record->id);
   return record;
 }

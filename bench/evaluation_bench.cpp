@@ -205,6 +205,30 @@ BENCHMARK(BM_LibraryLoadTicTacToe)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
+// The example library's content id alone (the library read once, outside the loop). Argument 0:
+// canonical_library_text and its SHA-256, as library_from_json computes it; 1: the same text as
+// dump() writes library_to_json's tree, the form the id is defined by (and how it was computed).
+void BM_LibraryContentIdTicTacToe(benchmark::State& state) {
+  const auto model =
+      api::library_model_from_json(nlohmann::json::parse(testing::tictactoe_example_file("library.json")));
+  if (!model) {
+    state.SkipWithError(model.error().message.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    std::string id = state.range(0) == 0 ? api::library_content_id(*model)
+                                         : api::sha256_hex(api::library_to_json(*model).dump(
+                                               -1, ' ', false, nlohmann::json::error_handler_t::replace));
+    benchmark::DoNotOptimize(id);
+  }
+}
+BENCHMARK(BM_LibraryContentIdTicTacToe)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
 // POST /v1/tictactoe/move without the HTTP around it: the board in, the robot's move with its
 // sequence (5 × 50-sample trajectories) out, the example from a catalog as the server preloads it.
 // Boards and seeds rotate as in bench/wrk/tictactoe_move.lua (the boards of bench/load.sh's move
