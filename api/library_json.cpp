@@ -742,14 +742,7 @@ Expected<primitives::Point> point_from_json(const json& point, const std::vector
     if (read_number(it.value(), where, v, problems)) given.emplace_back(index, v);
   }
   if (!problems.empty()) return invalid_with("invalid point", std::move(problems));
-  std::sort(given.begin(), given.end());
-  primitives::Point p;
-  p.values.resize(static_cast<Eigen::Index>(given.size()));
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    p.dims.push_back(given[i].first);
-    p.values[static_cast<Eigen::Index>(i)] = given[i].second;
-  }
-  return p;
+  return primitives::point_from(std::move(given));
 }
 
 json point_to_json(const Eigen::VectorXd& full_state, const std::vector<std::string>& dims) {

@@ -180,13 +180,7 @@ void layout_point(std::vector<std::pair<std::string_view, double>> members,
     given.emplace_back(static_cast<int>(dims.rend() - at) - 1, value);
   }
   if (unknown) return;
-  std::sort(given.begin(), given.end());
-  out.dims.clear();
-  out.values.resize(static_cast<Eigen::Index>(given.size()));
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    out.dims.push_back(given[i].first);
-    out.values[static_cast<Eigen::Index>(i)] = given[i].second;
-  }
+  out = primitives::point_from(std::move(given));
 }
 
 std::vector<std::pair<std::string_view, double>> members(const ttt::Location& l) {

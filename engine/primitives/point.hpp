@@ -3,6 +3,7 @@
 // no gripper value). Dimensions are indices into the library's `dims`, strictly increasing.
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +17,10 @@ struct Point {
 
   std::size_t size() const { return dims.size(); }
 };
+
+// The point of the given (dimension index, value) pairs, in whatever order they come (a JSON
+// object's, a name list's): sorted by dimension, as `Point` keeps them.
+Point point_from(std::vector<std::pair<int, double>> given);
 
 // One shared point without dimensions (anywhere): the default of shared-point fields, so they are
 // never null and defaulting one allocates nothing.

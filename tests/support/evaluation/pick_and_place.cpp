@@ -1,6 +1,5 @@
 #include "pick_and_place.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "engine/primitives/preparation.hpp"
@@ -51,14 +50,7 @@ primitives::Point make_point(const primitives::Library& library,
     if (!d) throw std::runtime_error(std::string("make_point: no dimension ") + name);
     given.emplace_back(*d, v);
   }
-  std::sort(given.begin(), given.end());
-  primitives::Point p;
-  p.values.resize(static_cast<Eigen::Index>(given.size()));
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    p.dims.push_back(given[i].first);
-    p.values[static_cast<Eigen::Index>(i)] = given[i].second;
-  }
-  return p;
+  return primitives::point_from(std::move(given));
 }
 
 evaluation::Request pick_and_place_request(const primitives::Library& library, double stone_x, double stone_y,
