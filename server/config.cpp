@@ -1,5 +1,7 @@
 #include "server/config.hpp"
 
+#include "server/limits.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -41,8 +43,11 @@ void add_serve_options(CLI::App& c, ServerConfig& config) {
   c.add_option("--web-dir", config.web_dir, "static web UI directory")->envname("MPSEQ_WEB_DIR");
   c.add_option("--threads", config.threads, "evaluation threads (default: cores)")
       ->envname("MPSEQ_THREADS")->check(CLI::Range(0, 1024));
-  c.add_option("--queue", config.queue, "evaluations that may wait (default: the larger of 4 x threads and half the connection threads)")
-      ->envname("MPSEQ_QUEUE")->check(CLI::Range(0, 100000));
+  c.add_option("--queue", config.queue,
+               "evaluations that may wait (default: the larger of " +
+                   std::to_string(limits::kQueuePerThread) + " x threads and half the connection threads)")
+      ->envname("MPSEQ_QUEUE")
+      ->check(CLI::Range(0, 100000));
   c.add_option("--http-threads", config.http_threads, "connection threads")
       ->envname("MPSEQ_HTTP_THREADS")->check(CLI::Range(1, 4096));
   c.add_option("--read-timeout", config.read_timeout_s, "seconds per socket read")
@@ -96,7 +101,8 @@ Expected<void> finalize(ServerConfig& config) {
   // Every waiting evaluation holds a connection thread, so a queue much shorter than the connection
   // threads turns a burst they could carry into 503s (32 keep-alive clients against 2 + 8 slots did);
   // half of them still sheds load with 503 + Retry-After before every connection thread is stuck.
-  if (config.queue == 0) config.queue = std::max(4 * config.threads, config.http_threads / 2);
+  if (config.queue == 0)
+    config.queue = std::max(limits::kQueuePerThread * config.threads, config.http_threads / 2);
   if (!config.store.empty() && !is_postgres_uri(config.store))
     return Error::at("--store", "the store must be a postgresql:// (or postgres://) URI; leave it out for SQLite");
   if (config.web_dir.empty()) {

@@ -28,7 +28,8 @@ struct ServerConfig {
   // Evaluation pool (CPU work) and cpp-httplib's connection threads (blocking I/O). See
   // server/http/http_server.cpp for why these numbers.
   int threads = 0;            // evaluation threads; 0: the number of cores
-  int queue = 0;              // evaluations waiting beyond the running ones; 0: max(4 x threads, http_threads / 2)
+  int queue = 0;  // evaluations waiting beyond the running ones; 0: max(limits::kQueuePerThread x threads,
+                  // http_threads / 2)
   int http_threads = 64;      // connection threads
   int read_timeout_s = 5;
   int write_timeout_s = 5;

@@ -14,6 +14,7 @@
 #include "api/problem.hpp"
 #include "server/cli/cli_io.hpp"
 #include "server/cli/commands.hpp"
+#include "server/limits.hpp"
 
 namespace mpseq::cli {
 
@@ -23,7 +24,7 @@ struct InduceArgs {
   std::string sequences, library, name, format = "json", search;
   std::uint64_t seed = 0;
   std::optional<std::uint64_t> max_proposals;
-  double time_limit = 60.0;
+  double time_limit = server::limits::kInduceTimeLimitSeconds;
 };
 
 int run_induce(const InduceArgs& args) {
@@ -59,8 +60,11 @@ int run_induce(const InduceArgs& args) {
     if (!library) return emit(api::problem(library.error()));
     request.library = std::move(*library);
   }
-  if (!(args.time_limit > 0.0 && args.time_limit <= 86400.0))
-    return emit_error(Error::at("--time-limit", "must be between 0 and 86400 seconds"));
+  if (!(args.time_limit > 0.0 && args.time_limit <= server::limits::kMaxInduceTimeLimitSeconds))
+    return emit_error(Error::at(
+        "--time-limit", "must be between 0 and " +
+                            std::to_string(static_cast<long>(server::limits::kMaxInduceTimeLimitSeconds)) +
+                            " seconds"));
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(args.time_limit));

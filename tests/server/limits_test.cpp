@@ -442,12 +442,10 @@ std::map<std::string, std::vector<double>> expected_readme_rows() {
       {"induction",
        {d(il::kMaxSequences), d(il::kMaxDistinctSequences), d(il::kMaxSequenceSymbols),
         d(il::kMaxTotalSymbols), d(il::kMaxTerminals), d(il::kMaxCount), d(il::kMaxBeamWidth),
-        d(induction_defaults.max_proposals), d(il::kMaxProposals),
-        60 /* mpseq induce --time-limit's default, a flag of server/cli/induce_command.cpp */}},
+        d(induction_defaults.max_proposals), d(il::kMaxProposals), sl::kInduceTimeLimitSeconds}},
       {"server",
-       {4 /* --queue's default: the larger of 4 x threads and half the connection threads (config.cpp) */,
-        503 /* the status of a full queue */, d(server_defaults.http_threads), d(sl::kListenBacklog),
-        5 /* httplib's own backlog, a fact */, d(server_defaults.read_timeout_s),
+       {d(sl::kQueuePerThread), 503 /* the status of a full queue */, d(server_defaults.http_threads),
+        d(sl::kListenBacklog), 5 /* httplib's own backlog, a fact */, d(server_defaults.read_timeout_s),
         d(server_defaults.keep_alive_max)}},
   };
 }
