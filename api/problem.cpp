@@ -55,6 +55,12 @@ Response problem(const Error& error, const std::string& request_id) {
   return r;
 }
 
+nlohmann::json problems_json(const std::vector<Problem>& problems) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& p : problems) list.push_back({{"where", p.where}, {"message", p.message}});
+  return list;
+}
+
 Response json_response(int status, std::string body) {
   Response r;
   r.status = status;

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "api/handler.hpp"
 #include "engine/core/error.hpp"
 
@@ -15,6 +17,9 @@ Response problem(int status, std::string title, std::string detail, const std::v
 // The HTTP status an engine error maps to (invalid input 422 or 400, not found 404, limits 413…).
 int status_for(const Error& error);
 Response problem(const Error& error, const std::string& request_id = {});
+
+// Located problems as a log line carries them: [{"where", "message"}].
+nlohmann::json problems_json(const std::vector<Problem>& problems);
 
 // A JSON response with the given status.
 Response json_response(int status, std::string body);
