@@ -63,6 +63,11 @@ Expected<std::shared_ptr<json>> parsed_body(const HttpRequest& req, const RouteM
   return std::make_shared<json>(std::move(*parsed));
 }
 
+// A GET route; `public_read`: answered without a token and before the service is ready.
+Route get_route(std::string pattern, RouteHandler handler, bool public_read = false) {
+  return Route{"GET", std::move(pattern), std::move(handler), {}, "", public_read};
+}
+
 // 202 with the job's first status and its Location under `collection`, or the problem that kept it.
 HttpResponse accepted(const Expected<JobLifecycle::Submitted>& submitted, const std::string& collection,
                       const std::string& request_id) {
@@ -110,46 +115,22 @@ api::Request Service::to_api(const HttpRequest& request, const RouteMatch& match
 }
 
 void Service::add_routes() {
-  using api::ResourceKind;
-  auto& r = router_;
-  const auto get = [](std::string pattern, RouteHandler h, bool public_read = false) {
-    return Route{"GET", std::move(pattern), std::move(h), {}, "", public_read};
-  };
+  add_probe_routes();
+  for (const auto kind : {api::ResourceKind::grammar, api::ResourceKind::library}) add_resource_routes(kind);
+  add_operation_routes();
+  add_job_routes();
+  add_tictactoe_routes();
+}
 
-  r.add(get(
+void Service::add_probe_routes() {
+  router_.add(get_route(
       "/healthz", [](const HttpRequest&, const RouteMatch&) { return api::health_response("ok"); }, true));
-  r.add(get(
-      "/readyz",
-      [this](const HttpRequest&, const RouteMatch& m) {
-        switch (readiness_.load()) {
-          case Readiness::ready:
-            if (auto* store = attached_store(); store && !store->check())
-              return unavailable("the database is unavailable", m.request_id);
-            return api::health_response("ready");
-          case Readiness::starting:
-            return unavailable("starting", m.request_id);
-          case Readiness::draining:
-            break;
-        }
-        return unavailable("draining", m.request_id, 5);
-      },
+  router_.add(get_route(
+      "/readyz", [this](const HttpRequest&, const RouteMatch& m) { return readiness_answer(m.request_id); },
       true));
-  r.add(get("/metrics", [this](const HttpRequest&, const RouteMatch&) {
-    if (attached_store()) {
-      metrics_.set_resources("grammar", static_cast<double>(attached_store()->count(ResourceKind::grammar)));
-      metrics_.set_resources("library", static_cast<double>(attached_store()->count(ResourceKind::library)));
-    }
-    metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
-    if (on_scrape_ && attached_store()) on_scrape_();
-    if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
-    if (adaptations_) metrics_.set_adaptation_cache(adaptations_->stats());
-    HttpResponse res;
-    res.status = 200;
-    res.content_type = "text/plain; version=0.0.4; charset=utf-8";
-    res.body = metrics_.serialize();
-    return res;
-  }));
-  r.add(get(
+  router_.add(
+      get_route("/metrics", [this](const HttpRequest&, const RouteMatch&) { return metrics_answer(); }));
+  router_.add(get_route(
       "/openapi.json",
       [](const HttpRequest&, const RouteMatch&) {
         const auto doc = api::embedded_schema("openapi.json");
@@ -159,7 +140,7 @@ void Service::add_routes() {
         return res;
       },
       true));
-  r.add(get(
+  router_.add(get_route(
       "/v1/schemas/{name}.json",
       [](const HttpRequest&, const RouteMatch& m) {
         const auto name = m.params.at("name");
@@ -174,29 +155,63 @@ void Service::add_routes() {
         return res;
       },
       true));
+}
 
-  for (const auto kind : {ResourceKind::grammar, ResourceKind::library}) {
-    const std::string base = api::collection_path(kind);
-    std::vector<std::string> types = kJson;
-    if (kind == ResourceKind::grammar) types.push_back("text/plain");
-    r.add(Route{"POST", base,
-                [this, kind](const HttpRequest& req, const RouteMatch& m) {
-                  const auto rid = m.request_id;
-                  return api::handle_upload(*attached_store(), kind, to_api(req, m, rid));
-                },
-                types});
-    r.add(get(base, [this, kind](const HttpRequest& req, const RouteMatch& m) {
-      return api::handle_list(*attached_store(), kind, to_api(req, m, m.request_id));
-    }));
-    r.add(get(base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
-      return api::handle_get(*attached_store(), kind, to_api(req, m, m.request_id));
-    }));
-    r.add(Route{"DELETE", base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
-                  return api::handle_delete(*attached_store(), kind, to_api(req, m, m.request_id));
-                }});
+HttpResponse Service::readiness_answer(const std::string& rid) const {
+  switch (readiness_.load()) {
+    case Readiness::ready:
+      if (auto* store = attached_store(); store && !store->check())
+        return unavailable("the database is unavailable", rid);
+      return api::health_response("ready");
+    case Readiness::starting:
+      return unavailable("starting", rid);
+    case Readiness::draining:
+      break;
   }
+  return unavailable("draining", rid, 5);
+}
 
-  // Operations on a stored grammar or library run on the evaluation pool.
+HttpResponse Service::metrics_answer() {
+  using api::ResourceKind;
+  if (attached_store()) {
+    metrics_.set_resources("grammar", static_cast<double>(attached_store()->count(ResourceKind::grammar)));
+    metrics_.set_resources("library", static_cast<double>(attached_store()->count(ResourceKind::library)));
+  }
+  metrics_.jobs_active().Set(static_cast<double>(jobs_.active()));
+  if (on_scrape_ && attached_store()) on_scrape_();
+  if (text_cache_) metrics_.set_text_cache(text_cache_->stats());
+  if (adaptations_) metrics_.set_adaptation_cache(adaptations_->stats());
+  HttpResponse res;
+  res.status = 200;
+  res.content_type = "text/plain; version=0.0.4; charset=utf-8";
+  res.body = metrics_.serialize();
+  return res;
+}
+
+void Service::add_resource_routes(api::ResourceKind kind) {
+  const std::string base = api::collection_path(kind);
+  std::vector<std::string> types = kJson;
+  if (kind == api::ResourceKind::grammar) types.push_back("text/plain");
+  router_.add(Route{"POST", base,
+                    [this, kind](const HttpRequest& req, const RouteMatch& m) {
+                      const auto rid = m.request_id;
+                      return api::handle_upload(*attached_store(), kind, to_api(req, m, rid));
+                    },
+                    types});
+  router_.add(get_route(base, [this, kind](const HttpRequest& req, const RouteMatch& m) {
+    return api::handle_list(*attached_store(), kind, to_api(req, m, m.request_id));
+  }));
+  router_.add(get_route(base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
+    return api::handle_get(*attached_store(), kind, to_api(req, m, m.request_id));
+  }));
+  router_.add(Route{"DELETE", base + "/{id}", [this, kind](const HttpRequest& req, const RouteMatch& m) {
+                      return api::handle_delete(*attached_store(), kind, to_api(req, m, m.request_id));
+                    }});
+}
+
+// Operations on a stored grammar or library, and learning, run on the evaluation pool.
+void Service::add_operation_routes() {
+  using api::ResourceKind;
   const auto grammar_operation = [this](std::string kind) {
     return [this, kind](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
       const auto rid = m.request_id;
@@ -210,64 +225,67 @@ void Service::add_routes() {
       });
     };
   };
-  r.add(Route{"POST", "/v1/grammars/{id}/parse", grammar_operation("parse"), kJson, "parse_request.json"});
-  r.add(Route{"POST", "/v1/grammars/{id}/sample", grammar_operation("sample"), kJson, "sample_request.json"});
+  router_.add(
+      Route{"POST", "/v1/grammars/{id}/parse", grammar_operation("parse"), kJson, "parse_request.json"});
+  router_.add(
+      Route{"POST", "/v1/grammars/{id}/sample", grammar_operation("sample"), kJson, "sample_request.json"});
 
-  r.add(Route{"POST", "/v1/libraries/learn",
-              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
-                const auto rid = m.request_id;
-                auto request = to_api(req, m, rid);
-                return evaluate(req, "learn", rid,
-                                [request](const api::Context&) { return api::handle_learn(request); });
-              },
-              kJson, "demonstrations.json"});
-  r.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
-              [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
-                const auto rid = m.request_id;
-                const auto* store = attached_store();
-                auto stored = store->find(ResourceKind::library, m.params.at("id"));
-                if (!stored)
-                  return api::missing_resource(*store, ResourceKind::library, m.params.at("id"), rid);
-                auto request = to_api(req, m, rid);
-                auto library = stored->library;
-                return evaluate(req, "condition", rid, [library, request](const api::Context&) {
-                  return api::handle_condition(*library, request);
-                });
-              },
-              kJson, "condition_request.json"});
+  router_.add(Route{"POST", "/v1/libraries/learn",
+                    [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+                      const auto rid = m.request_id;
+                      auto request = to_api(req, m, rid);
+                      return evaluate(req, "learn", rid,
+                                      [request](const api::Context&) { return api::handle_learn(request); });
+                    },
+                    kJson, "demonstrations.json"});
+  router_.add(Route{"POST", "/v1/libraries/{id}/primitives/{name}/condition",
+                    [this](const HttpRequest& req, const RouteMatch& m) -> HttpResponse {
+                      const auto rid = m.request_id;
+                      const auto* store = attached_store();
+                      auto stored = store->find(ResourceKind::library, m.params.at("id"));
+                      if (!stored)
+                        return api::missing_resource(*store, ResourceKind::library, m.params.at("id"), rid);
+                      auto request = to_api(req, m, rid);
+                      auto library = stored->library;
+                      return evaluate(req, "condition", rid, [library, request](const api::Context&) {
+                        return api::handle_condition(*library, request);
+                      });
+                    },
+                    kJson, "condition_request.json"});
+}
 
-  r.add(Route{
-      "POST", "/v1/sequences",
-      [this](const HttpRequest& req, const RouteMatch& m) { return post_sequence(req, m, m.request_id); },
-      kJson, "sequence_request.json"});
-  r.add(get("/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-    return get_result(Job::Kind::sequence, m, m.request_id);
-  }));
-  r.add(Route{"DELETE", "/v1/sequences/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-                return delete_result(Job::Kind::sequence, m, m.request_id);
-              }});
+// Sequences and inductions: answered at once, or submitted as asynchronous jobs found, cancelled
+// and deleted under their Location.
+void Service::add_job_routes() {
+  const auto job_routes = [this](Job::Kind kind, const std::string& collection, const std::string& schema,
+                                 RouteHandler post) {
+    router_.add(Route{"POST", collection, std::move(post), kJson, schema});
+    router_.add(get_route(collection + "/{id}", [this, kind](const HttpRequest&, const RouteMatch& m) {
+      return get_result(kind, m, m.request_id);
+    }));
+    router_.add(Route{"DELETE", collection + "/{id}", [this, kind](const HttpRequest&, const RouteMatch& m) {
+                        return delete_result(kind, m, m.request_id);
+                      }});
+  };
+  job_routes(
+      Job::Kind::sequence, "/v1/sequences", "sequence_request.json",
+      [this](const HttpRequest& req, const RouteMatch& m) { return post_sequence(req, m, m.request_id); });
+  job_routes(
+      Job::Kind::induction, "/v1/grammars/induce", "induction_request.json",
+      [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); });
+}
 
-  r.add(Route{
-      "POST", "/v1/grammars/induce",
-      [this](const HttpRequest& req, const RouteMatch& m) { return post_induction(req, m, m.request_id); },
-      kJson, "induction_request.json"});
-  r.add(get("/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-    return get_result(Job::Kind::induction, m, m.request_id);
-  }));
-  r.add(Route{"DELETE", "/v1/grammars/induce/{id}", [this](const HttpRequest&, const RouteMatch& m) {
-                return delete_result(Job::Kind::induction, m, m.request_id);
-              }});
-
-  r.add(get("/v1/tictactoe/layout", [](const HttpRequest&, const RouteMatch& m) -> HttpResponse {
-    const auto rid = m.request_id;
+void Service::add_tictactoe_routes() {
+  router_.add(get_route("/v1/tictactoe/layout", [](const HttpRequest&, const RouteMatch& m) -> HttpResponse {
     api::Request request;
-    request.request_id = rid;
+    request.request_id = m.request_id;
     request.params = m.params;
     return api::handle_tictactoe_layout(request);
   }));
-  r.add(Route{"POST", "/v1/tictactoe/move",
-              [this](const HttpRequest& req, const RouteMatch& m) { return post_move(req, m, m.request_id); },
-              kJson, "tictactoe_move_request.json"});
+  router_.add(
+      Route{"POST", "/v1/tictactoe/move",
+            [this](const HttpRequest& req, const RouteMatch& m) { return post_move(req, m, m.request_id); },
+            kJson, "tictactoe_move_request.json"});
 }
 
 HttpResponse Service::evaluate(const HttpRequest& request, const std::string& kind,

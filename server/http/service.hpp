@@ -68,7 +68,15 @@ class Service {
 
  private:
   struct Outcome;
+  // The routes, one family at a time.
   void add_routes();
+  void add_probe_routes();  // health, readiness, metrics, the OpenAPI document and the schemas
+  void add_resource_routes(api::ResourceKind kind);  // upload, list, get and delete
+  void add_operation_routes();
+  void add_job_routes();
+  void add_tictactoe_routes();
+  HttpResponse readiness_answer(const std::string& request_id) const;
+  HttpResponse metrics_answer();
   std::optional<HttpResponse> check_head(const HttpRequest& head, const std::string& request_id,
                                          std::string& route_label) const;
   api::ResourceStore* attached_store() const { return store_.load(std::memory_order_acquire); }
