@@ -6,7 +6,7 @@ namespace mpseq::api {
 
 using nlohmann::json;
 
-std::string demonstrations_text(const std::vector<primitives::Demonstration>& demonstrations,
+std::string demonstrations_text(const std::vector<primitives::MovementRecording>& demonstrations,
                                 const std::vector<std::string>& dims, int basis_functions) {
   json list = json::array();
   for (const auto& d : demonstrations) {

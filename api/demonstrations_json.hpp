@@ -11,7 +11,7 @@ namespace mpseq::api {
 
 // {"dims", "basis": {"n"}, "demonstrations": [{"time", "points"}]} as compact text: a point is one
 // sample's values in the order of `dims`.
-std::string demonstrations_text(const std::vector<primitives::Demonstration>& demonstrations,
+std::string demonstrations_text(const std::vector<primitives::MovementRecording>& demonstrations,
                                 const std::vector<std::string>& dims, int basis_functions);
 
 }  // namespace mpseq::api

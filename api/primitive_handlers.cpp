@@ -249,7 +249,7 @@ Response handle_learn(const Request& request) {
        primitives::basis_problems(options.basis, std::max<long long>(1, static_cast<long long>(dims.size()))))
     problems.push_back({n_in_query && p.where == "/n" ? "?n" : "/basis" + p.where, p.message});
 
-  std::vector<primitives::Demonstration> demos;
+  std::vector<primitives::MovementRecording> demos;
   const auto demos_it = body.find("demonstrations");
   if (demos_it == body.end() || !demos_it->is_array() || demos_it->empty()) {
     problems.push_back({"/demonstrations", "is required: a non-empty array of {\"time\"?, \"points\"}"});
@@ -271,7 +271,7 @@ Response handle_learn(const Request& request) {
         problems.push_back({pointer_append(at, "points"), "a demonstration needs at least 2 samples"});
         continue;
       }
-      primitives::Demonstration demo;
+      primitives::MovementRecording demo;
       if (!read_matrix(pts, pointer_append(at, "points"), static_cast<Eigen::Index>(pts.size()), d,
                        demo.points, problems))
         continue;

@@ -158,11 +158,11 @@ BENCHMARK(BM_ProMPReachMostLikelyPhase)
     ->Args({7, 35, 0})
     ->Unit(benchmark::kMicrosecond);
 
-std::vector<Demonstration> bench_demonstrations(int dims, int count, int samples) {
+std::vector<MovementRecording> bench_demonstrations(int dims, int count, int samples) {
   Random rng(77);
-  std::vector<Demonstration> demos;
+  std::vector<MovementRecording> demos;
   for (int k = 0; k < count; ++k) {
-    Demonstration d;
+    MovementRecording d;
     d.points.resize(samples, dims);
     const double phase_shift = 0.2 * rng.normal();
     for (int t = 0; t < samples; ++t)

@@ -85,7 +85,7 @@ class DMP final : public Primitive {
 // on the target f(z) = (y'' + D y')/K - (g - y) + (g - y0) s(z) (finite differences in phase),
 // their average as the DMP's weights; start and goal regions are the mean and covariance of the
 // demonstrations' first and last samples plus lambda I (lambda = cov_regulariser * max(1, tr/d)).
-Expected<std::shared_ptr<const DMP>> learn_dmp(const std::vector<Demonstration>& demos, int dims,
+Expected<std::shared_ptr<const DMP>> learn_dmp(const std::vector<MovementRecording>& demos, int dims,
                                                const LearnOptions& options, DmpGains gains = {});
 
 }  // namespace mpseq::primitives

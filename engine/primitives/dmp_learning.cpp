@@ -41,7 +41,7 @@ Gaussian region_of(const Eigen::MatrixXd& x, double regulariser) {
 
 }  // namespace
 
-Expected<std::shared_ptr<const DMP>> learn_dmp(const std::vector<Demonstration>& demos, int dims,
+Expected<std::shared_ptr<const DMP>> learn_dmp(const std::vector<MovementRecording>& demos, int dims,
                                                const LearnOptions& options, DmpGains gains) {
   if (auto ok = check_demonstrations(demos, dims); !ok) return ok.error();
   if (auto problems = basis_problems(options.basis, dims); !problems.empty())

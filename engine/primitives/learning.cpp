@@ -8,7 +8,7 @@
 
 namespace mpseq::primitives {
 
-Eigen::VectorXd demonstration_phases(const Demonstration& demo) {
+Eigen::VectorXd demonstration_phases(const MovementRecording& demo) {
   const Eigen::Index t = demo.points.rows();
   if (demo.time.size() == 0) return Eigen::VectorXd::LinSpaced(t, 0.0, 1.0);
   const double t0 = demo.time[0], span = demo.time[t - 1] - demo.time[0];
@@ -17,7 +17,7 @@ Eigen::VectorXd demonstration_phases(const Demonstration& demo) {
   return z;
 }
 
-Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int dims) {
+Expected<void> check_demonstrations(const std::vector<MovementRecording>& demos, int dims) {
   const auto at = [](std::size_t i, const std::string& field) {
     return "/demonstrations/" + std::to_string(i) + (field.empty() ? "" : "/" + field);
   };
@@ -42,7 +42,7 @@ Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int
   return {};
 }
 
-Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<Demonstration>& demos, int dims,
+Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<MovementRecording>& demos, int dims,
                                                    const LearnOptions& options) {
   if (auto ok = check_demonstrations(demos, dims); !ok) return ok.error();
   if (auto problems = basis_problems(options.basis, dims); !problems.empty())

@@ -20,7 +20,9 @@
 
 namespace mpseq::primitives {
 
-struct Demonstration {
+// A recorded movement a primitive is learned from (a demonstration: the robot guided by hand, or
+// any trajectory of its state).
+struct MovementRecording {
   Eigen::VectorXd time;    // one stamp per sample, strictly increasing; empty: evenly spaced
   Eigen::MatrixXd points;  // samples x dims
 };
@@ -33,13 +35,13 @@ struct LearnOptions {
 };
 
 // Phases in [0, 1] of a demonstration's samples.
-Eigen::VectorXd demonstration_phases(const Demonstration& demo);
+Eigen::VectorXd demonstration_phases(const MovementRecording& demo);
 
 // Fails (invalid_input, naming the demonstration) on fewer than 2 samples, a size mismatch,
 // non-finite values or time that does not increase strictly.
-Expected<void> check_demonstrations(const std::vector<Demonstration>& demos, int dims);
+Expected<void> check_demonstrations(const std::vector<MovementRecording>& demos, int dims);
 
-Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<Demonstration>& demos, int dims,
+Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<MovementRecording>& demos, int dims,
                                                    const LearnOptions& options);
 
 }  // namespace mpseq::primitives

@@ -11,14 +11,14 @@ namespace {
 
 // Demonstrations y(t) = Phi(t) w (+ noise), w ~ N(mean, cov), lengths 25..74, uneven time stamps
 // over an arbitrary interval (so the normalisation to [0, 1] is exercised).
-std::vector<Demonstration> draw_demonstrations(Random& rng, const GaussianBasis& basis, int dims,
-                                               const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
-                                               int count, double noise_sd) {
-  std::vector<Demonstration> demos;
+std::vector<MovementRecording> draw_demonstrations(Random& rng, const GaussianBasis& basis, int dims,
+                                                   const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov,
+                                                   int count, double noise_sd) {
+  std::vector<MovementRecording> demos;
   for (int k = 0; k < count; ++k) {
     const Eigen::VectorXd w = testing::sample_gaussian(rng, mean, cov);
     const int t = 25 + static_cast<int>(rng.below(50));
-    Demonstration d;
+    MovementRecording d;
     d.time.resize(t);
     double clock = 3.0 + rng.uniform();
     for (int i = 0; i < t; ++i) {
@@ -73,7 +73,7 @@ TEST(ProMPLearning, EstimatesObservationNoiseFromResiduals) {
 }
 
 TEST(ProMPLearning, EvenlySpacedWhenNoTimeAndFewerSamplesThanWeights) {
-  Demonstration a, b;
+  MovementRecording a, b;
   a.points = Eigen::MatrixXd{{0.0}, {0.5}, {1.0}};
   b.points = Eigen::MatrixXd{{0.0}, {0.25}, {0.5}, {0.75}, {1.0}};  // a different length
   LearnOptions options;
@@ -87,12 +87,12 @@ TEST(ProMPLearning, EvenlySpacedWhenNoTimeAndFewerSamplesThanWeights) {
 
 TEST(ProMPLearning, BadDemonstrationsNameTheirField) {
   LearnOptions options;
-  Demonstration one;
+  MovementRecording one;
   one.points = Eigen::MatrixXd{{0.0}};
   auto r = learn_promp({one}, 1, options);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().problems.at(0).where, "/demonstrations/0/points");
-  Demonstration backwards;
+  MovementRecording backwards;
   backwards.points = Eigen::MatrixXd{{0.0}, {1.0}, {2.0}};
   backwards.time = Eigen::Vector3d(0.0, 2.0, 1.0);
   r = learn_promp({backwards}, 1, options);

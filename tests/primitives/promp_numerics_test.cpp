@@ -53,7 +53,7 @@ TEST(ProMPNumerics, NearSingularCovarianceConditionsCleanly) {
 }
 
 TEST(ProMPNumerics, OneDemonstrationGivesAPositiveDefiniteCovariance) {
-  Demonstration demo;
+  MovementRecording demo;
   demo.points.resize(30, 2);
   for (int t = 0; t < 30; ++t) demo.points.row(t) << std::sin(t * 0.1), std::cos(t * 0.1);
   LearnOptions options;

@@ -40,9 +40,9 @@ mpseq::Expected<prim::Library> build_library(const Options& o) {
   prim::LearnOptions learn;
   learn.basis.n = o.basis;
   for (const auto& [name, list] : demos) {
-    std::vector<prim::Demonstration> converted;
+    std::vector<prim::MovementRecording> converted;
     for (const auto& d : list) {
-      prim::Demonstration c;
+      prim::MovementRecording c;
       c.time = Eigen::Map<const Eigen::VectorXd>(d.time.data(), static_cast<Eigen::Index>(d.time.size()));
       c.points.resize(static_cast<Eigen::Index>(d.points.size()), ttt::kDims);
       for (std::size_t i = 0; i < d.points.size(); ++i)

@@ -33,10 +33,10 @@ class Recorder {
   int samples() { return 80 + static_cast<int>(random_.below(41)); }
 
   // Lift to the travel height, move across, descend, hold still.
-  Demonstration transfer(const State& from, const State& to, double height) {
+  SyntheticDemonstration transfer(const State& from, const State& to, double height) {
     const double lift_start = jitter_time(0.12), lift_end = jitter_time(0.36);
     const double move_end = jitter_time(0.62), descend_end = jitter_time(0.84);
-    Demonstration d;
+    SyntheticDemonstration d;
     const int n = samples();
     for (int i = 0; i < n; ++i) {
       const double t = static_cast<double>(i) / (n - 1);
@@ -58,9 +58,9 @@ class Recorder {
   }
 
   // The gripper opens or closes in place.
-  Demonstration grip(const Location& at, double from, double to) {
+  SyntheticDemonstration grip(const Location& at, double from, double to) {
     const double start = jitter_time(0.25), end = jitter_time(0.75);
-    Demonstration d;
+    SyntheticDemonstration d;
     const int n = samples();
     for (int i = 0; i < n; ++i) {
       const double t = static_cast<double>(i) / (n - 1);
@@ -78,11 +78,10 @@ class Recorder {
 
 }  // namespace
 
-std::map<std::string, std::vector<Demonstration>> make_demonstrations(const Layout& layout,
-                                                                      std::uint64_t seed,
-                                                                      const DemonstrationSpread& spread) {
+std::map<std::string, std::vector<SyntheticDemonstration>> make_demonstrations(
+    const Layout& layout, std::uint64_t seed, const DemonstrationSpread& spread) {
   Recorder rec(seed, spread);
-  std::map<std::string, std::vector<Demonstration>> demos;
+  std::map<std::string, std::vector<SyntheticDemonstration>> demos;
   const double h = layout.travel_height;
   auto home = [&] { return State{rec.jitter(layout.home.at), rec.jitter_gripper(layout.home.gripper)}; };
   auto open_at = [&](const Location& l) { return State{l, rec.jitter_gripper(kGripperOpen)}; };

@@ -22,7 +22,9 @@
 
 namespace mpseq::tasks::tictactoe {
 
-struct Demonstration {
+// One synthetic demonstration, in the task's own fixed dimensions (tools/tictactoe_demos turns it
+// into a primitives::MovementRecording to learn from).
+struct SyntheticDemonstration {
   std::vector<double> time;                       // seconds, increasing from 0
   std::vector<std::array<double, kDims>> points;  // x, y, z, gripper at each time
 };
@@ -37,9 +39,8 @@ struct DemonstrationSpread {
 };
 
 // Primitive name -> its demonstrations. Same seed, same demonstrations on every machine.
-std::map<std::string, std::vector<Demonstration>> make_demonstrations(const Layout& layout,
-                                                                      std::uint64_t seed,
-                                                                      const DemonstrationSpread& spread = {});
+std::map<std::string, std::vector<SyntheticDemonstration>> make_demonstrations(
+    const Layout& layout, std::uint64_t seed, const DemonstrationSpread& spread = {});
 
 // The minimum-jerk blend 10s^3 - 15s^4 + 6s^5 of s clamped to [0, 1].
 double minimum_jerk(double s);

@@ -6,13 +6,13 @@
 
 namespace mpseq::testing {
 
-std::vector<primitives::Demonstration> reaching_demonstrations(Random& rng, int count) {
-  std::vector<primitives::Demonstration> demos;
+std::vector<primitives::MovementRecording> reaching_demonstrations(Random& rng, int count) {
+  std::vector<primitives::MovementRecording> demos;
   for (int k = 0; k < count; ++k) {
     const Eigen::Vector2d a(0.1 * rng.normal(), 0.1 * rng.normal());
     const Eigen::Vector2d b(1.0 + 0.1 * rng.normal(), 0.5 + 0.1 * rng.normal());
     const int t = 80 + static_cast<int>(rng.below(40));
-    primitives::Demonstration d;
+    primitives::MovementRecording d;
     d.points.resize(t, 2);
     for (int i = 0; i < t; ++i) {
       const double z = static_cast<double>(i) / (t - 1);

@@ -11,7 +11,7 @@
 namespace mpseq::testing {
 
 // A minimum-jerk reach from a to b with a lateral bump in y; demonstrations vary start and goal.
-std::vector<primitives::Demonstration> reaching_demonstrations(Random& rng, int count);
+std::vector<primitives::MovementRecording> reaching_demonstrations(Random& rng, int count);
 
 // The DMP learned from eight of them (seed 51, 20 basis functions).
 std::shared_ptr<const primitives::DMP> learned_dmp();
