@@ -25,7 +25,7 @@ class NltkReader {
     for (const auto& line : *lines) {
       if (problems_.size() >= limits::kMaxProblems || limit_hit_) break;
       try {
-        read_line(line);
+        read_line(*lines, line);
       } catch (const Failure&) {
       }
     }
@@ -56,7 +56,8 @@ class NltkReader {
     skip_space();
     return pos_ >= text_.size() || text_[pos_] == '#';
   }
-  std::string here() const { return locate_(pos_); }
+  std::string here() const { return located(pos_); }
+  std::string located(std::size_t offset) const { return source_->location(*line_, offset); }
   std::string what() const {
     return pos_ >= text_.size() ? std::string("the end of the line") : "'" + character_at(text_, pos_) + "'";
   }
@@ -70,12 +71,13 @@ class NltkReader {
       fail(here(), "expected " + std::string(what_for) + " here, found " + what() +
                        " (nonterminals use letters, digits, '_', '.' and '-')");
     std::string_view n = text_.substr(start, pos_ - start);
-    if (n.size() > limits::kMaxNameBytes) fail(locate_(start), "name longer than 128 bytes");
+    if (n.size() > limits::kMaxNameBytes) fail(located(start), "name longer than 128 bytes");
     return std::string(n);
   }
 
-  void read_line(const SourceLine& line) {
-    locate_ = LineLocator(line);
+  void read_line(const SourceText& source, const SourceLine& line) {
+    source_ = &source;
+    line_ = &line;
     text_ = line.text;
     pos_ = 0;
     if (at_end()) return;
@@ -183,7 +185,8 @@ class NltkReader {
   std::vector<Problem> problems_;
   std::map<std::string, std::string> bare_, quoted_;
   std::set<std::string> lhs_seen_;
-  mutable LineLocator locate_;
+  const SourceText* source_ = nullptr;  // the line being read, and the text that names its places
+  const SourceLine* line_ = nullptr;
   std::string_view text_;
   std::size_t pos_ = 0;
   bool limit_hit_ = false;

@@ -22,7 +22,8 @@ constexpr std::string_view kUnicodeArrow = "\xE2\x86\x92";  // →
 // One line of notation, read left to right; every failure becomes a located problem.
 class LineReader {
  public:
-  explicit LineReader(const SourceLine& line) : text_(line.text), locate_(line) {
+  LineReader(const SourceText& source, const SourceLine& line)
+      : source_(source), line_(line), text_(line.text) {
     // Comments: nothing in the notation is quoted, so '#' always starts one.
     if (auto hash = text_.find('#'); hash != std::string_view::npos) text_ = text_.substr(0, hash);
   }
@@ -36,7 +37,7 @@ class LineReader {
   }
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   std::size_t pos() const { return pos_; }
-  std::string where(std::size_t at) const { return locate_(at); }
+  std::string where(std::size_t at) const { return source_.location(line_, at); }
   std::string where() const { return where(pos_); }
   std::string what_is_here() const {
     return pos_ >= text_.size() ? std::string("the end of the line") : "'" + character_at(text_, pos_) + "'";
@@ -88,9 +89,10 @@ class LineReader {
 
  private:
   char peek_at(std::size_t i) const { return i < text_.size() ? text_[i] : '\0'; }
+  const SourceText& source_;
+  const SourceLine& line_;
   std::string_view text_;
   std::size_t pos_ = 0;
-  mutable LineLocator locate_;
 };
 
 struct Failure {};  // abandons the rest of a line once its problem is recorded
@@ -103,7 +105,7 @@ class NotationParser {
     for (const auto& line : *lines) {
       if (problems_.size() >= limits::kMaxProblems || limit_hit_) break;
       try {
-        read_line(line);
+        read_line(*lines, line);
       } catch (const Failure&) {
         // The statements under a rule line that failed are not read: they would only repeat it.
         skip_statements_ = continuation_allowed_ || in_rule_line_;
@@ -153,8 +155,8 @@ class NotationParser {
     symbols_.insert(std::string(symbol));
   }
 
-  void read_line(const SourceLine& line) {
-    LineReader in(line);
+  void read_line(const SourceText& source, const SourceLine& line) {
+    LineReader in(source, line);
     in_rule_line_ = false;
     if (in.at_end()) return;  // blank or comment only: a continuation may still follow
     if (in.peek() == '@') {

@@ -35,25 +35,44 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   return n;
 }
 
+// UTF-8 continuation bytes (10xxxxxx) in text[from, to): a column is the bytes before a place less
+// these, plus one.
+std::size_t continuations(std::string_view text, std::size_t from, std::size_t to) {
+  std::size_t n = 0;
+  for (std::size_t i = from; i < to; ++i) n += (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80;
+  return n;
+}
+
+std::string line_column(std::size_t line, std::size_t column) {
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
 }  // namespace
 
 std::string location(const SourceLine& line, std::size_t byte_offset) {
-  std::size_t column = 1;
-  for (std::size_t i = 0; i < byte_offset && i < line.text.size(); ++i)
-    if ((static_cast<unsigned char>(line.text[i]) & 0xC0) != 0x80) ++column;
-  return std::to_string(line.number) + ":" + std::to_string(column);
+  const std::size_t at = std::min(byte_offset, line.text.size());
+  return line_column(line.number, at + 1 - continuations(line.text, 0, at));
 }
 
-std::string LineLocator::operator()(std::size_t byte_offset) {
-  const std::size_t target = std::min(byte_offset, text_.size());
-  const auto starts_character = [&](std::size_t i) {
-    return (static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80;
-  };
-  for (; offset_ < target; ++offset_)
-    if (starts_character(offset_)) ++column_;
-  for (; offset_ > target; --offset_)
-    if (starts_character(offset_ - 1)) --column_;
-  return std::to_string(number_) + ":" + std::to_string(column_);
+SourceText::SourceText(std::string_view document, std::vector<SourceLine> lines)
+    : document_(document), lines_(std::move(lines)) {
+  continuations_.reserve(document_.size() / kBlock + 1);
+  std::size_t before = 0;
+  for (std::size_t start = 0; start <= document_.size(); start += kBlock) {
+    continuations_.push_back(static_cast<std::uint32_t>(before));
+    before += continuations(document_, start, std::min(start + kBlock, document_.size()));
+  }
+}
+
+std::size_t SourceText::continuations_before(std::size_t document_offset) const {
+  const std::size_t block = document_offset / kBlock;
+  return continuations_[block] + continuations(document_, block * kBlock, document_offset);
+}
+
+std::string SourceText::location(const SourceLine& line, std::size_t byte_offset) const {
+  const std::size_t at = std::min(byte_offset, line.text.size());
+  const auto start = static_cast<std::size_t>(line.text.data() - document_.data());
+  return line_column(line.number, at + 1 - (continuations_before(start + at) - continuations_before(start)));
 }
 
 std::string character_at(std::string_view text, std::size_t byte_offset) {
@@ -62,7 +81,7 @@ std::string character_at(std::string_view text, std::size_t byte_offset) {
   return std::string(text.substr(byte_offset, n == 0 ? 1 : n));
 }
 
-Expected<std::vector<SourceLine>> split_source(std::string_view document) {
+Expected<SourceText> split_source(std::string_view document) {
   if (document.size() > limits::kMaxDocumentBytes)
     return Error{ErrorCode::limit_exceeded,
                  "the grammar is " + std::to_string(document.size()) + " bytes; the limit is " +
@@ -122,7 +141,7 @@ Expected<std::vector<SourceLine>> split_source(std::string_view document) {
                                     " encoding problems, the first at " + problems.front().where;
     return Error{code, std::move(message), std::move(problems)};
   }
-  return lines;
+  return SourceText(document, std::move(lines));
 }
 
 }  // namespace mpseq::grammar

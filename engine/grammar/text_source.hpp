@@ -1,6 +1,7 @@
 #pragma once
 // A grammar document as lines, checked before any parsing: within the size limits, valid UTF-8,
 // no control characters. Shared by the text notation and the NLTK import.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,29 +15,38 @@ struct SourceLine {
   std::string_view text;   // without the line break (and without a trailing '\r')
 };
 
+// "line:column", the column counted in characters (UTF-8 code points) from 1: the line's
+// characters before byte_offset, counted from its start.
+std::string location(const SourceLine& line, std::size_t byte_offset);
+
+// A document's lines, with the table that names any place of them: the UTF-8 continuation bytes
+// before every kBlock-th byte of the document, counted once when the document is split. A reader
+// names every symbol's place, so location() here costs at most two blocks of counting wherever the
+// place lies (a long line costs its length, not its length times its symbols), from a const text.
+class SourceText {
+ public:
+  const std::vector<SourceLine>& lines() const { return lines_; }
+  std::vector<SourceLine>::const_iterator begin() const { return lines_.begin(); }
+  std::vector<SourceLine>::const_iterator end() const { return lines_.end(); }
+
+  // The same "line:column" as the free location(), for one of this text's lines.
+  std::string location(const SourceLine& line, std::size_t byte_offset) const;
+
+ private:
+  friend Expected<SourceText> split_source(std::string_view document);
+  static constexpr std::size_t kBlock = 32;
+  SourceText(std::string_view document, std::vector<SourceLine> lines);
+  std::size_t continuations_before(std::size_t document_offset) const;
+
+  std::string_view document_;
+  std::vector<SourceLine> lines_;
+  std::vector<std::uint32_t> continuations_;  // [k]: continuation bytes before byte k * kBlock
+};
+
 // Splits `document` into lines after skipping a UTF-8 byte-order mark. Fails with located problems
 // (line:column) on invalid UTF-8, control characters other than tab, lines longer than
 // limits::kMaxLineBytes, or a document over limits::kMaxDocumentBytes.
-Expected<std::vector<SourceLine>> split_source(std::string_view document);
-
-// "line:column", the column counted in characters (UTF-8 code points) from 1.
-std::string location(const SourceLine& line, std::size_t byte_offset);
-
-// location() for the many places of one line a reader names (every symbol's), each counted on
-// from the place asked before it, forwards or backwards, rather than from the line's start: a long
-// line costs its length, not its length times its symbols.
-class LineLocator {
- public:
-  LineLocator() = default;
-  explicit LineLocator(const SourceLine& line) : number_(line.number), text_(line.text) {}
-  std::string operator()(std::size_t byte_offset);
-
- private:
-  std::size_t number_ = 0;
-  std::string_view text_;
-  std::size_t offset_ = 0;  // the bytes before it are counted
-  std::size_t column_ = 1;  // the column at offset_
-};
+Expected<SourceText> split_source(std::string_view document);
 
 // The character (a whole UTF-8 sequence) at byte_offset, for messages.
 std::string character_at(std::string_view text, std::size_t byte_offset);

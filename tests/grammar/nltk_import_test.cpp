@@ -67,6 +67,18 @@ TEST(NltkImport, LocatedErrors) {
   }
 }
 
+TEST(NltkImport, AProblemFarInALongTextIsLocatedByItsLineAndColumn) {
+  std::string text;
+  for (int i = 0; i < 3000; ++i) text += "N" + std::to_string(i) + " -> 'x' [1.0]  # café → ∞\n";
+  // On line 3001, after "A -> " (5 characters) and 1000 terminals 't' and a space: column 4006.
+  text += "A -> ";
+  for (int i = 0; i < 1000; ++i) text += "'t' ";
+  text += "'u [1.0]\n";
+  auto spec = import_nltk(text);
+  ASSERT_FALSE(spec.has_value());
+  EXPECT_EQ(spec.error().problems.front().where, "3001:4006") << spec.error().problems.front().message;
+}
+
 TEST(NltkImport, DetectedByContent) {
   EXPECT_TRUE(looks_like_nltk("S -> NP VP [1.0]\n"));
   EXPECT_TRUE(looks_like_nltk("%start S\n"));

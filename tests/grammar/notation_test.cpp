@@ -218,6 +218,18 @@ TEST(Notation, SizeLimitsAreEnforcedWithoutCrashing) {
   EXPECT_EQ(long_name.error().problems.front().where, "1:6");
 }
 
+TEST(Notation, AProblemFarInALongTextIsLocatedByItsLineAndColumn) {
+  std::string text;
+  for (int i = 0; i < 3000; ++i) text += "N" + std::to_string(i) + " → x (1.0)  # café → ∞\n";
+  // On line 3001, after "A → " (4 characters) and 1000 names of 19 letters and a space: column 20005.
+  text += "A →";
+  for (int i = 0; i < 1000; ++i) text += " abcdefghijklmnopqrs";
+  text += " % (1.0)  # ∞\n";
+  auto spec = parse_notation(text);
+  ASSERT_FALSE(spec.has_value());
+  EXPECT_EQ(spec.error().problems.front().where, "3001:20005") << spec.error().problems.front().message;
+}
+
 TEST(Notation, ManyRulesWithinTheLimitsParse) {
   std::string text;
   for (int i = 0; i < 5000; ++i)
