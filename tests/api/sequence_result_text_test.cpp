@@ -408,31 +408,9 @@ TEST(SequenceResultText, BudgetExhaustedIsTheTreesValue) {
 }
 
 TEST(SequenceResultText, ViapointsAndUserAttributesAreTheTreesValue) {
-  const std::string loop = R"(@name pick_and_place_loop
-@attribute START inherited int max_repetitions = 2
-@attribute START synthesized real scale
-@attribute START synthesized bool ok
-@attribute MOVES inherited int left
-@attribute MOVES synthesized int done
-START -> MOVES (1.00)
-  MOVES.left = START.max_repetitions
-  START.scale = 0.5
-  START.ok = true
-MOVES -> MOVE (0.50)
-  MOVES.done = 1
-MOVES -> MOVE MOVES (0.50)
-  MOVES2.left = MOVES1.left - 1
-  MOVES1.done = MOVES2.done + 1
-  cond(MOVES1.left > 1)
-MOVE -> pick_near TO (0.40) | pick_far TO (0.60)
-TO -> LEFT home (0.47) | RIGHT home (0.53)
-LEFT -> close place_left open (1.00)
-RIGHT -> close place_right open (1.00)
-@terminal pick_near keywords=stone
-@terminal pick_far keywords=stone
-@terminal place_left keywords=field
-@terminal place_right keywords=field
-)";
+  const std::string loop = testing::pick_and_place_loop_grammar(
+      "@attribute START synthesized real scale\n@attribute START synthesized bool ok\n",
+      "  START.scale = 0.5\n  START.ok = true\n");
   json body = scene_request(0.72, 0.30, 0.50, -0.30);
   body["grammar"] = loop;
   body["targets"]["stone"].push_back({{"point", {{"x", 0.42}, {"y", 0.27}, {"z", 0.02}}}});

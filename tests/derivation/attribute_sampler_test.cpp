@@ -138,7 +138,9 @@ TEST(AttributeSampler, ReproducibleFromTheSeedAndIndependentOfN) {
   for (std::size_t i = 0; i < 50; ++i) {
     EXPECT_EQ((*a)[i].terminals, (*b)[i].terminals);
     EXPECT_EQ((*a)[i].log_probability, (*b)[i].log_probability);
-    if (i < 10) EXPECT_EQ((*a)[i].terminals, (*c)[i].terminals);
+    if (i < 10) {
+      EXPECT_EQ((*a)[i].terminals, (*c)[i].terminals);
+    }
     differs = differs || (*a)[i].terminals != (*d)[i].terminals;
   }
   EXPECT_TRUE(differs);

@@ -109,7 +109,9 @@ TEST(Sampler, ReproducibleAndIndependentOfN) {
   bool differs = false;
   for (std::size_t i = 0; i < 50; ++i) {
     EXPECT_EQ((*a)[i].terminals, (*b)[i].terminals);
-    if (i < 10) EXPECT_EQ((*a)[i].terminals, (*c)[i].terminals);
+    if (i < 10) {
+      EXPECT_EQ((*a)[i].terminals, (*c)[i].terminals);
+    }
     differs = differs || (*a)[i].terminals != (*d)[i].terminals;
   }
   EXPECT_TRUE(differs);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "support/evaluation/pick_and_place.hpp"
+#include "tests/support/grammar/grammar_from_text.hpp"
 
 namespace mpseq::derivation {
 namespace {

@@ -2,6 +2,7 @@
 // primitives that reach the stone and the field, adapts each to them, and chains them without jumps.
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -27,6 +28,12 @@ struct SceneCase {
   const char* pick;
   const char* place;
 };
+
+// The scene's places, so that the listing of the cases (and the test names ctest takes from it)
+// reads the same every run, not the bytes of the case with its pointers.
+void PrintTo(const SceneCase& c, std::ostream* os) {
+  *os << "stone " << c.stone_x << "," << c.stone_y << " field " << c.field_x << "," << c.field_y;
+}
 
 class PickAndPlace : public ::testing::TestWithParam<SceneCase> {};
 
@@ -89,7 +96,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, PickAndPlace,
                          ::testing::Values(SceneCase{0.72, 0.30, 0.50, -0.30, "pick_far", "place_right"},
                                            SceneCase{0.70, 0.28, 0.45, -0.12, "pick_far", "place_left"},
                                            SceneCase{0.45, 0.32, 0.55, -0.31, "pick_near", "place_right"},
-                                           SceneCase{0.42, 0.27, 0.50, -0.18, "pick_near", "place_left"}));
+                                           SceneCase{0.42, 0.27, 0.50, -0.18, "pick_near", "place_left"}),
+                         // Named by the primitives a scene needs: a case's name is the same every run.
+                         [](const ::testing::TestParamInfo<SceneCase>& info) {
+                           return std::string(info.param.pick) + "_" + info.param.place;
+                         });
 
 TEST(PickAndPlaceTree, RecordsAttributesInAndOutAtEveryNode) {
   const auto grammar = make_grammar(testing::kPickAndPlaceGrammar);
