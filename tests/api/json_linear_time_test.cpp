@@ -1,7 +1,9 @@
 // Every reader runs in time linear in its input (issue 21): reading 8 times the members takes less
-// than 16 times as long. A ratio, not a wall time, so the test holds on a slow or busy machine and
+// than 24 times as long. A ratio, not a wall time, so the test holds on a slow or busy machine and
 // under the sanitizers; a quadratic reader takes 64 times as long. A linear one measures 8 to 12
 // times: the std::maps of objects and of the grammar's terminals outgrow the caches on the way.
+// Under other tests' load it reaches 20: the process's memory can turn slower between the two
+// sizes (one grammar took 7 and 140 ms, where a process measures 7 and 83 ms or 12 and 140 ms).
 // Each size is timed several times in this thread's processor time and the fastest kept, which
 // drops most of the noise of other work on the machine.
 #include <gtest/gtest.h>
@@ -21,7 +23,7 @@
 namespace mpseq::api {
 namespace {
 
-constexpr double kMaxRatio = 16;  // for 8 times the members
+constexpr double kMaxRatio = 24;  // for 8 times the members
 constexpr int kRepetitions = 5;
 
 // The processor time this thread spends in `run` until it returns its result (other processes
@@ -39,9 +41,9 @@ double seconds(const Run& run) {
   return now() - start;
 }
 
-// The fastest of kRepetitions runs of `big` over the fastest of `small`, run in turns so both see
-// the same conditions. A run of `big` far beyond the bound ends the measuring there: a quadratic
-// reader would take minutes more.
+// The fastest of kRepetitions runs of `big` over the fastest of `small`, the small ones first (run
+// in turns, the small size reuses the big one's warm memory and measures too fast). A run of `big`
+// far beyond the bound ends the measuring there: a quadratic reader would take minutes more.
 template <class Small, class Big>
 double time_ratio(const Small& small, const Big& big) {
   double fastest_small = 1e300, fastest_big = 1e300;
