@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "api/handler.hpp"
 #include "api/json_writer.hpp"
 #include "api/sequence_json.hpp"
@@ -37,5 +39,9 @@ struct SequenceAnswerOptions {
 std::optional<Response> answer_sequence(const SequenceRequest& resolved, const Context& context,
                                         const std::string& request_id,
                                         const SequenceAnswerOptions& options = {});
+
+// A body as a transport answers it: read into a resolved request (its resources found through the
+// context's catalog; a refusal is its problem+json), then answered by answer_sequence.
+Response answer_sequence_body(const nlohmann::json& body, const Context& context, const std::string& request_id);
 
 }  // namespace mpseq::api

@@ -151,9 +151,7 @@ class OneCatalog : public api::Catalog {
 api::Response answer_sequence_text(const api::Request& request, const api::Context& context) {
   auto body = api::parse_json_body(request.body);
   if (!body) return api::problem(body.error(), request.request_id);
-  auto resolved = api::sequence_request_from_json(*body, context);
-  if (!resolved) return api::problem(resolved.error(), request.request_id);
-  return *api::answer_sequence(*resolved, context, request.request_id);
+  return api::answer_sequence_body(*body, context, request.request_id);
 }
 
 void BM_SequenceHandlerTicTacToe(benchmark::State& state) {

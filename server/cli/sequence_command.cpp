@@ -73,10 +73,7 @@ Expected<SequenceFiles> read_sequence_files(const SequenceArgs& args) {
 }
 
 api::Response answer_sequence_files(const nlohmann::json& body, const api::Catalog& catalog) {
-  const api::Context context{&catalog};
-  auto resolved = api::sequence_request_from_json(body, context);
-  if (!resolved) return api::problem(resolved.error(), "");
-  return *api::answer_sequence(*resolved, context, "");
+  return api::answer_sequence_body(body, api::Context{&catalog}, "");
 }
 
 void add_sequence(CLI::App& app, int& status) {

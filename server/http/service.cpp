@@ -36,14 +36,6 @@ const std::vector<std::string> kJson = {"application/json"};
 // run there from the start): a cached tic-tac-toe move takes 11 to 17 evaluations and ~20 µs.
 constexpr api::TrialLimits kConnectionThreadTrial{64, 2.0};
 
-// A sequence request's work on a pool thread: the body read (its resources resolved through the
-// store), then answered by the sequence handler.
-api::Response answer_sequence_body(const json& body, const api::Context& context, const std::string& rid) {
-  auto resolved = api::sequence_request_from_json(body, context);
-  if (!resolved) return api::problem(resolved.error(), rid);
-  return *api::answer_sequence(*resolved, context, rid);
-}
-
 HttpResponse unavailable(const std::string& detail, const std::string& request_id, int retry_after = 1) {
   auto r = api::problem(503, "Service Unavailable", detail, {}, request_id);
   r.headers.emplace_back("Retry-After", std::to_string(retry_after));
@@ -388,7 +380,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
 
   const auto id = random_hex(16);
   auto response = evaluate(req, "sequence", rid, [request, rid](const api::Context& context) {
-    return answer_sequence_body(*request, context, rid);
+    return api::answer_sequence_body(*request, context, rid);
   });
   if (response.status < 200 || response.status >= 300) return response;
   response.body = api::stored_result_text(id, response, false, {});
@@ -404,7 +396,7 @@ Expected<JobLifecycle::Work> Service::job_work(Job::Kind kind, std::shared_ptr<c
                                                const std::string& rid) const {
   if (kind == Job::Kind::sequence)
     return JobLifecycle::Work(
-        [request, rid](const api::Context& context) { return answer_sequence_body(*request, context, rid); });
+        [request, rid](const api::Context& context) { return api::answer_sequence_body(*request, context, rid); });
   api::ResourceStore* store = attached_store();
   api::Context resolving{store};
   auto read = api::induction_request_from_json(*request, resolving);

@@ -212,7 +212,7 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   // Nor can a request that names it be told "no stored grammar" (a 422, final to a client).
   const nlohmann::json naming = {{"grammar", "never-loaded-here"}, {"library", "never-loaded-here"}};
   const api::Context over_store{&store};
-  const auto sequence = answer_sequence_body(naming, over_store, "r");
+  const auto sequence = api::answer_sequence_body(naming, over_store, "r");
   EXPECT_EQ(sequence.status, 503) << sequence.body;
   EXPECT_TRUE(retry_after(sequence));
   const auto move = api::read_tictactoe_move(nlohmann::json{{"board", "X........"}}, over_store, "r");
@@ -231,7 +231,7 @@ TEST(PostgresStore, WhileTheDatabaseIsDownWritesAreUnavailableAndKnownModelsStil
   EXPECT_TRUE(store.check());
   EXPECT_EQ(store.count(ResourceKind::grammar), 2u);
   EXPECT_EQ(get("never-loaded-here").status, 404);  // the database is back and knows it is absent
-  const auto absent = answer_sequence_body(naming, over_store, "r");
+  const auto absent = api::answer_sequence_body(naming, over_store, "r");
   EXPECT_EQ(absent.status, 422) << absent.body;
   EXPECT_NE(absent.body.find("no stored grammar has the id or name 'never-loaded-here'"), std::string::npos)
       << absent.body;

@@ -17,9 +17,7 @@ namespace mpseq::testing {
 
 inline api::Response answer_sequence_body(const nlohmann::json& body, const api::Context& context,
                                           const std::string& request_id = "test") {
-  auto resolved = api::sequence_request_from_json(body, context);
-  if (!resolved) return api::problem(resolved.error(), request_id);
-  return *api::answer_sequence(*resolved, context, request_id);
+  return api::answer_sequence_body(body, context, request_id);
 }
 
 // The same from the body's text, which may not be JSON at all (400).
@@ -27,7 +25,7 @@ inline api::Response answer_sequence_text(std::string_view text, const api::Cont
                                           const std::string& request_id = "test") {
   auto body = api::parse_json_body(text);
   if (!body) return api::problem(body.error(), request_id);
-  return answer_sequence_body(*body, context, request_id);
+  return testing::answer_sequence_body(*body, context, request_id);
 }
 
 }  // namespace mpseq::testing
