@@ -57,7 +57,8 @@ std::optional<Response> answer_sequence(const SequenceRequest& resolved, const C
   return response;
 }
 
-Response answer_sequence_body(const nlohmann::json& body, const Context& context, const std::string& request_id) {
+Response answer_sequence_body(const nlohmann::json& body, const Context& context,
+                              const std::string& request_id) {
   auto resolved = sequence_request_from_json(body, context);
   if (!resolved) return problem(resolved.error(), request_id);
   return *answer_sequence(*resolved, context, request_id);

@@ -42,6 +42,7 @@ std::optional<Response> answer_sequence(const SequenceRequest& resolved, const C
 
 // A body as a transport answers it: read into a resolved request (its resources found through the
 // context's catalog; a refusal is its problem+json), then answered by answer_sequence.
-Response answer_sequence_body(const nlohmann::json& body, const Context& context, const std::string& request_id);
+Response answer_sequence_body(const nlohmann::json& body, const Context& context,
+                              const std::string& request_id);
 
 }  // namespace mpseq::api

@@ -395,8 +395,9 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
 Expected<JobLifecycle::Work> Service::job_work(Job::Kind kind, std::shared_ptr<const json> request,
                                                const std::string& rid) const {
   if (kind == Job::Kind::sequence)
-    return JobLifecycle::Work(
-        [request, rid](const api::Context& context) { return api::answer_sequence_body(*request, context, rid); });
+    return JobLifecycle::Work([request, rid](const api::Context& context) {
+      return api::answer_sequence_body(*request, context, rid);
+    });
   api::ResourceStore* store = attached_store();
   api::Context resolving{store};
   auto read = api::induction_request_from_json(*request, resolving);
