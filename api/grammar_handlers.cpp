@@ -1,5 +1,6 @@
 #include "api/grammar_handlers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "api/grammar_json.hpp"
@@ -41,31 +42,20 @@ Expected<json> body_object(const Request& request, bool empty_allowed) {
   return j;
 }
 
-// An unsigned integer member within [lo, hi], or a problem at its pointer.
-bool read_count(const json& body, const char* key, std::uint64_t lo, std::uint64_t hi, std::uint64_t& out,
-                std::vector<Problem>& problems) {
-  if (!body.contains(key)) return true;
+// An unsigned integer member, or a problem at its pointer; its range is the engine's to check.
+void read_count(const json& body, const char* key, std::uint64_t& out, std::vector<Problem>& problems) {
+  if (!body.contains(key)) return;
   const json& v = body[key];
   const std::string at = std::string("/") + key;
   if (!v.is_number_integer()) {
     problems.push_back({at, "must be an integer"});
-    return false;
-  }
-  if (v.is_number_unsigned()) {
+  } else if (v.is_number_unsigned()) {
     out = v.get<std::uint64_t>();
+  } else if (const auto s = v.get<std::int64_t>(); s < 0) {
+    problems.push_back({at, "must not be negative"});
   } else {
-    const auto s = v.get<std::int64_t>();
-    if (s < 0) {
-      problems.push_back({at, "must not be negative"});
-      return false;
-    }
     out = static_cast<std::uint64_t>(s);
   }
-  if (out < lo || out > hi) {
-    problems.push_back({at, "must be between " + std::to_string(lo) + " and " + std::to_string(hi)});
-    return false;
-  }
-  return true;
 }
 
 void reject_unknown(const json& body, std::initializer_list<const char*> known,
@@ -76,6 +66,21 @@ void reject_unknown(const json& body, std::initializer_list<const char*> known,
     for (const char* k : known) ok = ok || key == k;
     if (!ok) problems.push_back({pointer_append("", key), "unknown member"});
   }
+}
+
+// The problems in the order of the members they are about, unknown members first: the same list
+// whichever layer found each.
+void order_by_member(std::vector<Problem>& problems, std::initializer_list<const char*> members) {
+  const auto rank = [&](const Problem& p) {
+    std::size_t r = 0;
+    for (const char* m : members) {
+      ++r;
+      if (p.where == pointer_append("", m)) return r;
+    }
+    return std::size_t{0};
+  };
+  std::stable_sort(problems.begin(), problems.end(),
+                   [&](const Problem& a, const Problem& b) { return rank(a) < rank(b); });
 }
 
 }  // namespace
@@ -133,13 +138,9 @@ Response handle_parse(const grammar::Grammar& grammar, const Request& request) {
     problems.push_back({"/sequence", "must be an array of terminal names"});
   } else {
     const json& seq = (*body)["sequence"];
-    if (seq.size() > grammar::limits::kMaxSequenceLength) {
-      return problem(Error{ErrorCode::limit_exceeded,
-                           "the sequence has " + std::to_string(seq.size()) + " symbols; the limit is " +
-                               std::to_string(grammar::limits::kMaxSequenceLength),
-                           {Problem{"/sequence", "too long"}}},
-                     request.request_id);
-    }
+    // Before the elements, so an overlong body is one problem, not one per element.
+    if (auto length = grammar::check_sequence_length(seq.size()); !length)
+      return problem(length.error(), request.request_id);
     for (std::size_t i = 0; i < seq.size(); ++i) {
       if (!seq[i].is_string())
         problems.push_back({pointer_append("/sequence", i), "must be a string"});
@@ -178,13 +179,17 @@ Response handle_sample(const grammar::Grammar& grammar, const Request& request) 
   if (!body) return problem(body.error(), request.request_id);
   std::vector<Problem> problems;
   reject_unknown(*body, {"n", "seed", "max_depth"}, problems);
-  std::uint64_t n = 1, seed = 0, max_depth = derivation::SampleOptions{}.max_depth;
-  read_count(*body, "n", 1, derivation::limits::kMaxSamples, n, problems);
-  read_count(*body, "seed", 0, UINT64_MAX, seed, problems);
-  read_count(*body, "max_depth", 1, derivation::limits::kMaxSampleDepth, max_depth, problems);
-  if (!problems.empty()) return unprocessable("invalid sample request", problems, &request);
   derivation::SampleOptions options;
+  std::uint64_t n = 1, seed = 0, max_depth = options.max_depth;
+  read_count(*body, "n", n, problems);
+  read_count(*body, "seed", seed, problems);
+  read_count(*body, "max_depth", max_depth, problems);
   options.max_depth = max_depth;
+  for (auto& p : derivation::check_sample(n, options)) problems.push_back(std::move(p));
+  if (!problems.empty()) {
+    order_by_member(problems, {"n", "seed", "max_depth"});
+    return unprocessable("invalid sample request", problems, &request);
+  }
   auto samples = derivation::sample(grammar, n, seed, options);
   if (!samples) return problem(samples.error(), request.request_id);
   json list = json::array();

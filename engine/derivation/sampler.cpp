@@ -205,17 +205,23 @@ Expected<Sample> sample_one(const Grammar& grammar, Random& random, const Sample
   return draw_one(grammar, random, options, &attributed);
 }
 
+std::vector<Problem> check_sample(std::size_t n, const SampleOptions& options) {
+  std::vector<Problem> problems;
+  if (n < 1 || n > limits::kMaxSamples)
+    problems.push_back({"/n", "must be between 1 and " + std::to_string(limits::kMaxSamples)});
+  if (options.max_depth < 1 || options.max_depth > limits::kMaxSampleDepth)
+    problems.push_back({"/max_depth", "must be between 1 and " + std::to_string(limits::kMaxSampleDepth)});
+  return problems;
+}
+
 Expected<std::vector<Sample>> sample(const Grammar& grammar, std::size_t n, std::uint64_t seed,
                                      const SampleOptions& options) {
-  if (n > limits::kMaxSamples)
-    return Error{
-        ErrorCode::limit_exceeded,
-        "n = " + std::to_string(n) + " samples exceeds the limit of " + std::to_string(limits::kMaxSamples),
-        {Problem{"/n", "at most " + std::to_string(limits::kMaxSamples)}}};
-  if (options.max_depth > limits::kMaxSampleDepth)
-    return Error{ErrorCode::limit_exceeded,
-                 "max_depth exceeds the limit of " + std::to_string(limits::kMaxSampleDepth),
-                 {Problem{"/max_depth", "at most " + std::to_string(limits::kMaxSampleDepth)}}};
+  if (auto problems = check_sample(n, options); !problems.empty()) {
+    std::string message;  // "n must be between 1 and 10000; max_depth …"
+    for (const auto& p : problems)
+      message += (message.empty() ? "" : "; ") + p.where.substr(1) + " " + p.message;
+    return Error::invalid(std::move(message), std::move(problems));
+  }
   std::optional<AttributedSampler> attributed;
   if (grammar.attributes()) attributed.emplace(grammar, options);
   std::vector<Sample> out;

@@ -42,7 +42,13 @@ struct Sample {
 Expected<Sample> sample_one(const grammar::Grammar& grammar, Random& random,
                             const SampleOptions& options = {});
 
-// n sentences; sample i uses Random::stream(seed, i). Fails on the first sample that hits a bound.
+// Every problem of a call's n (1 to limits::kMaxSamples) and options.max_depth (1 to
+// limits::kMaxSampleDepth), at "/n" and "/max_depth": the only place these ranges are checked.
+// sample() refuses a call with any; a reader of a request checks what it read with it.
+std::vector<Problem> check_sample(std::size_t n, const SampleOptions& options);
+
+// n sentences; sample i uses Random::stream(seed, i). Fails with invalid_input and check_sample's
+// problems, or on the first sample that hits a bound.
 Expected<std::vector<Sample>> sample(const grammar::Grammar& grammar, std::size_t n, std::uint64_t seed,
                                      const SampleOptions& options = {});
 

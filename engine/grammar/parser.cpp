@@ -482,12 +482,16 @@ class Chart {
 
 }  // namespace
 
+Expected<void> check_sequence_length(std::size_t length) {
+  if (length <= limits::kMaxSequenceLength) return {};
+  return Error{ErrorCode::limit_exceeded,
+               "the sequence has " + std::to_string(length) + " symbols; the limit is " +
+                   std::to_string(limits::kMaxSequenceLength),
+               {Problem{"/sequence", "too long"}}};
+}
+
 Expected<std::vector<SymbolId>> to_sequence(const Grammar& grammar, std::span<const std::string> names) {
-  if (names.size() > limits::kMaxSequenceLength)
-    return Error{ErrorCode::limit_exceeded,
-                 "the sequence has " + std::to_string(names.size()) + " symbols; the limit is " +
-                     std::to_string(limits::kMaxSequenceLength),
-                 {Problem{"/sequence", "too long"}}};
+  if (auto length = check_sequence_length(names.size()); !length) return length.error();
   std::vector<SymbolId> out;
   std::vector<Problem> problems;
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -518,10 +522,7 @@ Parser::Parser(const Grammar& grammar) : grammar_(&grammar), tables_(build_table
 
 Expected<ParseResult> Parser::parse(std::span<const SymbolId> sequence, const ParseOptions& options) const {
   if (!tables_->defect.empty()) return Error{ErrorCode::unsolvable, tables_->defect, {}};
-  if (sequence.size() > limits::kMaxSequenceLength)
-    return Error{ErrorCode::limit_exceeded,
-                 "the sequence is longer than " + std::to_string(limits::kMaxSequenceLength),
-                 {Problem{"/sequence", "too long"}}};
+  if (auto length = check_sequence_length(sequence.size()); !length) return length.error();
   for (std::size_t i = 0; i < sequence.size(); ++i)
     if (sequence[i] >= grammar_->symbol_count() || grammar_->is_nonterminal(sequence[i]))
       return Error::at("/sequence/" + std::to_string(i), "not a terminal of the grammar");

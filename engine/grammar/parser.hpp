@@ -46,7 +46,13 @@ struct ParseResult {
   std::size_t chart_items = 0;         // work done, for benchmarks and limits
 };
 
-// The sequence as symbols; every unknown name or nonterminal is a problem at "/sequence/<i>".
+// Refuses a sequence of more than limits::kMaxSequenceLength terminals (limit_exceeded, at
+// "/sequence"): the only place the length is checked. to_sequence and Parser::parse call it, and a
+// reader calls it with the length before it reads the elements.
+Expected<void> check_sequence_length(std::size_t length);
+
+// The sequence as symbols (check_sequence_length first); every unknown name or nonterminal is a
+// problem at "/sequence/<i>".
 Expected<std::vector<SymbolId>> to_sequence(const Grammar& grammar, std::span<const std::string> names);
 
 // A parser for one grammar: the tables it builds once (rule indexes, unary closure) are shared by

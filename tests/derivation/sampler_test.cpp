@@ -167,12 +167,39 @@ TEST(Sampler, DepthBoundEndsInAClearError) {
   EXPECT_EQ(wide.error().code, ErrorCode::budget_exhausted);
 }
 
-TEST(Sampler, LimitsOnNAndDepth) {
+// n and max_depth have one check, check_sample: the ends of each range are accepted, one beyond is a
+// problem at the member's pointer, and sample() refuses with exactly those problems.
+TEST(Sampler, RangesOfNAndDepth) {
   const Grammar g = make_grammar(testing::kPaperGrammar2);
-  EXPECT_EQ(sample(g, limits::kMaxSamples + 1, 1).error().code, ErrorCode::limit_exceeded);
   SampleOptions options;
-  options.max_depth = limits::kMaxSampleDepth + 1;
-  EXPECT_EQ(sample(g, 1, 1, options).error().code, ErrorCode::limit_exceeded);
+  for (std::size_t depth : {std::size_t{1}, limits::kMaxSampleDepth}) {
+    options.max_depth = depth;
+    EXPECT_TRUE(check_sample(1, options).empty());
+    EXPECT_TRUE(check_sample(limits::kMaxSamples, options).empty());
+  }
+  const std::string n_range = "must be between 1 and " + std::to_string(limits::kMaxSamples);
+  const std::string depth_range = "must be between 1 and " + std::to_string(limits::kMaxSampleDepth);
+  for (std::size_t n : {std::size_t{0}, limits::kMaxSamples + 1}) {
+    const auto problems = check_sample(n, {});
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].where, "/n");
+    EXPECT_EQ(problems[0].message, n_range);
+    auto refused = sample(g, n, 1);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().code, ErrorCode::invalid_input);
+    EXPECT_EQ(refused.error().message, "n " + n_range);
+    ASSERT_EQ(refused.error().problems.size(), 1u);
+    EXPECT_EQ(refused.error().problems[0].where, "/n");
+  }
+  for (std::size_t depth : {std::size_t{0}, limits::kMaxSampleDepth + 1}) {
+    options.max_depth = depth;
+    auto refused = sample(g, limits::kMaxSamples + 1, 1, options);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().message, "n " + n_range + "; max_depth " + depth_range);
+    ASSERT_EQ(refused.error().problems.size(), 2u);
+    EXPECT_EQ(refused.error().problems[1].where, "/max_depth");
+    EXPECT_EQ(refused.error().problems[1].message, depth_range);
+  }
 }
 
 TEST(Sampler, SeveralStartSymbolsAreDrawnUniformly) {

@@ -215,5 +215,32 @@ TEST(Parser, ChartBudgetIsAnError) {
   EXPECT_EQ(r.error().code, ErrorCode::limit_exceeded);
 }
 
+// The length limit has one check: to_sequence and the parser refuse one terminal more with its error,
+// before looking at a single name or symbol, and the limit itself is accepted.
+TEST(Parser, SequenceLengthIsCheckedOnce) {
+  const std::size_t limit = limits::kMaxSequenceLength;
+  EXPECT_TRUE(check_sequence_length(0));
+  EXPECT_TRUE(check_sequence_length(limit));
+  const auto refused = check_sequence_length(limit + 1);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(refused.error().message, "the sequence has " + std::to_string(limit + 1) +
+                                         " symbols; the limit is " + std::to_string(limit));
+  ASSERT_EQ(refused.error().problems.size(), 1u);
+  EXPECT_EQ(refused.error().problems[0].where, "/sequence");
+  EXPECT_EQ(refused.error().problems[0].message, "too long");
+
+  const Grammar g = make_grammar("S -> S a (0.5) | a (0.5)\n");
+  auto named = to_sequence(g, std::vector<std::string>(limit + 1, "nope"));
+  ASSERT_FALSE(named);
+  EXPECT_EQ(named.error().message, refused.error().message);
+  EXPECT_EQ(named.error().problems.size(), 1u);
+  EXPECT_TRUE(to_sequence(g, std::vector<std::string>(limit, "a")));
+  auto parsed = parse(g, std::vector<SymbolId>(limit + 1, *g.find("a")));
+  ASSERT_FALSE(parsed);
+  EXPECT_EQ(parsed.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(parsed.error().message, refused.error().message);
+}
+
 }  // namespace
 }  // namespace mpseq::grammar
