@@ -1,5 +1,6 @@
 // Grammar benchmarks: parsing 10-, 100- and 1000-symbol sequences with a 100-rule grammar (right
-// and left recursive task loops, ambiguous steps), and sampling throughput.
+// and left recursive task loops, ambiguous steps), sampling throughput, and naming places of
+// 64 KiB lines (the readers' line:column).
 //   build/mpseq_bench --benchmark_filter='Grammar'
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,7 @@
 #include "engine/grammar/grammar.hpp"
 #include "engine/grammar/notation.hpp"
 #include "engine/grammar/parser.hpp"
+#include "engine/grammar/text_source.hpp"
 
 namespace {
 
@@ -166,5 +168,49 @@ void BM_GrammarParseFullyAmbiguous(benchmark::State& state) {
   state.counters["symbols"] = static_cast<double>(w.size());
 }
 BENCHMARK(BM_GrammarParseFullyAmbiguous)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// 16 lines of limits::kMaxLineBytes, a third of their characters two bytes long, and a place every
+// 256 bytes of each (256 places a line): what a reader pays to name every symbol of the longest lines.
+struct LongLines {
+  std::string document;
+  std::vector<std::size_t> offsets;
+  LongLines() {
+    std::string line;
+    for (std::size_t k = 0; line.size() + 2 <= limits::kMaxLineBytes; ++k) line += k % 3 ? "a" : "\xC3\xA9";
+    for (int i = 0; i < 16; ++i) document += line + "\n";
+    for (std::size_t at = 0; at < line.size(); at += 256) offsets.push_back(at);
+  }
+};
+
+// From the text's table: at most two blocks counted per place, wherever it lies on the line.
+void BM_GrammarSourceTextLocation64KiBLines(benchmark::State& state) {
+  const LongLines text;
+  const auto source = split_source(text.document);
+  if (!source) return state.SkipWithError("the document does not split");
+  for (auto _ : state)
+    for (const SourceLine& line : source->lines())
+      for (std::size_t at : text.offsets) benchmark::DoNotOptimize(source->location(line, at));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * source->lines().size() * text.offsets.size()));
+}
+BENCHMARK(BM_GrammarSourceTextLocation64KiBLines)->Unit(benchmark::kMillisecond);
+
+// The same places counted from each line's start (the free location()): the cost grows with the
+// place's column, so a line's places cost its length times their number.
+void BM_GrammarLineStartLocation64KiBLines(benchmark::State& state) {
+  const LongLines text;
+  const auto source = split_source(text.document);
+  if (!source) return state.SkipWithError("the document does not split");
+  for (auto _ : state)
+    for (const SourceLine& line : source->lines())
+      for (std::size_t at : text.offsets) benchmark::DoNotOptimize(location(line, at));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * source->lines().size() * text.offsets.size()));
+}
+BENCHMARK(BM_GrammarLineStartLocation64KiBLines)->Unit(benchmark::kMillisecond);
 
 }  // namespace

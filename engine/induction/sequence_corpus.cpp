@@ -96,7 +96,7 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
       directives.append(content);
       directives += '\n';
       if (!content.substr(first).starts_with("@terminal"))
-        add(problems, grammar::location(line, first),
+        add(problems, lines->location(line, first),
             "only '@terminal' directives belong in a demonstrations file");
       continue;
     }
@@ -115,10 +115,10 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
       const auto end = std::min(content.find_first_of(" \t", at), content.size());
       std::string_view word = content.substr(at, end - at);
       if (auto defect = grammar::name_defect(word); !defect.empty()) {
-        // A location costs the line up to it: only the problems that are reported get one, so a
-        // line of thousands of bad words stays linear.
+        // The text's table names the place in at most two blocks of counting, wherever it lies on
+        // the line; only the problems that are reported get one.
         if (problems.size() < grammar::limits::kMaxProblems)
-          add(problems, grammar::location(line, at),
+          add(problems, lines->location(line, at),
               "terminal '" + std::string(word.substr(0, 64)) + "' " + std::string(defect));
       } else if (sequence.terminals.size() < limits::kMaxSequenceSymbols + 1)
         sequence.terminals.emplace_back(word);

@@ -42,6 +42,26 @@ TEST(Corpus, TextProblemsNameTheirLine) {
   expect_problem("a b\n" + long_line + "\n", "2", "at most 200");
 }
 
+// A place far into a long text, after thousands of lines and on a line of 20 000 two-byte characters,
+// is named by its line and its column counted in characters, as the grammar readers name theirs.
+TEST(Corpus, AProblemFarIntoALongTextNamesItsLineAndCharacterColumn) {
+  std::string text;
+  for (int k = 0; k < 3000; ++k) text += "a b\n";
+  std::string line = "x";  // one word of 1 + 20 000 characters, none of them a name character but the first
+  for (int k = 0; k < 20'000; ++k) line += "\xC3\xA9";
+  line += " ";
+  for (int k = 0; k < 100; ++k) line += "ok ";
+  line += "b@c";
+  auto corpus = parse_sequences_text(text + line + "\n");
+  ASSERT_FALSE(corpus);
+  const auto& problems = corpus.error().problems;
+  ASSERT_EQ(problems.size(), 2u) << corpus.error().message;
+  EXPECT_EQ(problems[0].where, "3001:1");
+  // 1 + 20 000 characters, a blank, 100 times "ok " before it.
+  EXPECT_EQ(problems[1].where, "3001:" + std::to_string(1 + 20'000 + 1 + 100 * 3 + 1));
+  EXPECT_NE(problems[1].message.find("'b@c'"), std::string::npos) << problems[1].message;
+}
+
 TEST(Corpus, ASingleSymbolDemonstrationIsLearnedAsIs) {
   const auto result = learn(corpus_of(std::vector<std::string>{"home", "home", "pick place home"}));
   const auto g = build(result.grammar);
