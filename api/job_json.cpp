@@ -31,15 +31,24 @@ std::string job_failed_text(const std::string& id, const Response& problem) {
   return json{{"id", id}, {"status", "failed"}, {"error", json::parse(problem.body, nullptr, false)}}.dump();
 }
 
-std::string stored_result_text(const std::string& id, const Response& answer, bool cancelled,
+bool ended_cancelled(JobKind kind, const Response& answer, bool cancel_asked) {
+  if (!cancel_asked) return false;
+  if (!succeeded(answer)) return true;
+  // A budget_exhausted result's first member is its bound (members are written in byte order,
+  // api/sequence_result_text.cpp), so the prefix says exactly which bound stopped it.
+  static constexpr std::string_view cut = R"({"bound":"cancelled",)";
+  return kind == JobKind::sequence && answer.outcome == "budget_exhausted" &&
+         std::string_view(answer.body).substr(0, cut.size()) == cut;
+}
+
+std::string stored_result_text(const std::string& id, const Response& answer, bool cancel_asked,
                                const JobProgress& progress) {
-  if (progress.kind == JobKind::sequence) {
-    if (succeeded(answer) && !answer.body.empty() && answer.body.front() == '{')
-      return with_id(answer.body, id);
-  } else if (succeeded(answer)) {
-    return with_id("{\"status\":\"finished\"," + answer.body.substr(1), id);
+  if (ended_cancelled(progress.kind, answer, cancel_asked)) return job_status_text(id, "cancelled", progress);
+  if (succeeded(answer)) {
+    if (progress.kind == JobKind::induction)
+      return with_id("{\"status\":\"finished\"," + answer.body.substr(1), id);
+    if (!answer.body.empty() && answer.body.front() == '{') return with_id(answer.body, id);
   }
-  if (cancelled) return job_status_text(id, "cancelled", progress);
   return job_failed_text(id, answer);
 }
 

@@ -29,10 +29,15 @@ std::string job_cancelling_text(const std::string& id);
 // {"id", "status": "failed", "error": <problem>}: a job whose request no longer reads.
 std::string job_failed_text(const std::string& id, const Response& problem);
 
-// What is stored under `id` for the handler's `answer`: a success is the answer with "id" in front
-// (an induction's also with "status": "finished"); a failure is {"id", "status": "cancelled",
-// "progress"} when the job was cancelled, else the failed document.
-std::string stored_result_text(const std::string& id, const Response& answer, bool cancelled,
+// Whether a job whose cancel flag was set (`cancel_asked`) ended because of it: its answer is an
+// error (an induction answers 499), or a sequence's search was cut by the flag (200,
+// "budget_exhausted" with "bound": "cancelled"). A job that ended before the flag reached it did not.
+bool ended_cancelled(JobKind kind, const Response& answer, bool cancel_asked);
+
+// What is stored under `id` for the handler's `answer`: {"id", "status": "cancelled", "progress"}
+// when the job ended cancelled (ended_cancelled), else a success is the answer with "id" in front
+// (an induction's also with "status": "finished") and a failure is the failed document.
+std::string stored_result_text(const std::string& id, const Response& answer, bool cancel_asked,
                                const JobProgress& progress);
 
 // A JSON object's text with "id" added as its first member, without parsing it again: the text can

@@ -103,11 +103,13 @@ bool JobLifecycle::run(const std::shared_ptr<Job>& job, Work work, const std::st
       answer =
           api::problem(500, "Internal Server Error", "the " + kind + " failed unexpectedly", {}, request_id);
     }
-    const bool cancelled = job->cancel && (answer.status < 200 || answer.status >= 300);
+    const bool cancel_asked = job->cancel;
+    const auto progress = progress_of(*job);
+    const bool cancelled = api::ended_cancelled(progress.kind, answer, cancel_asked);
     // A shared job stopped by this replica's shutdown is not cancelled: another replica runs it.
     const bool give_back = job->shared && cancelled && stopping_;
     const auto key = result_key(job->kind, job->id);
-    const auto body = api::stored_result_text(job->id, answer, cancelled, progress_of(*job));
+    const auto body = api::stored_result_text(job->id, answer, cancel_asked, progress);
     if (job->shared) {
       runner_->finish(*job, key, body, give_back);
     } else if (auto stored = store->put_sequence(key, body); !stored) {

@@ -24,7 +24,7 @@ std::string owner_name() {
 
 }  // namespace
 
-SharedJobRunner::SharedJobRunner(SharedJobQueue& queue, Metrics& metrics, std::chrono::milliseconds lease,
+SharedJobRunner::SharedJobRunner(JobQueue& queue, Metrics& metrics, std::chrono::milliseconds lease,
                                  std::function<bool()> has_room, Start start)
     : queue_(queue),
       metrics_(metrics),

@@ -14,7 +14,7 @@
 
 #include "server/jobs/job_registry.hpp"
 #include "server/metrics.hpp"
-#include "server/store/shared_job_queue.hpp"
+#include "server/store/job_queue.hpp"
 
 namespace mpseq::server {
 
@@ -23,7 +23,7 @@ class SharedJobRunner {
   // `has_room`: whether an evaluation thread is free. `start`: runs a claimed job on the pool;
   // nullptr when it could not (the job goes back to the queue).
   using Start = std::function<std::shared_ptr<Job>(const ClaimedJob&)>;
-  SharedJobRunner(SharedJobQueue& queue, Metrics& metrics, std::chrono::milliseconds lease,
+  SharedJobRunner(JobQueue& queue, Metrics& metrics, std::chrono::milliseconds lease,
                   std::function<bool()> has_room, Start start);
   ~SharedJobRunner();
   SharedJobRunner(const SharedJobRunner&) = delete;
@@ -31,7 +31,7 @@ class SharedJobRunner {
 
   // Starts claiming: after the service has its store, since a claimed job runs at once.
   void start();
-  SharedJobQueue& queue() { return queue_; }
+  JobQueue& queue() { return queue_; }
   // A job was queued: look now rather than at the next poll.
   void wake();
   // No more claims (the replica drains); running jobs go on. Idempotent.
@@ -45,7 +45,7 @@ class SharedJobRunner {
   void loop();
   void renew_all();
 
-  SharedJobQueue& queue_;
+  JobQueue& queue_;
   Metrics& metrics_;
   const std::chrono::milliseconds lease_;
   const std::string owner_;  // this process, unique among replicas

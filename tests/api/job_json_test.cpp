@@ -34,9 +34,35 @@ TEST(JobJson, WithIdPutsTheIdFirstAndKeepsTheRestOfTheText) {
 }
 
 TEST(JobJson, AStoredSequenceIsTheAnswerWithItsId) {
-  const auto answer = json_response(200, R"({"bound":"cancelled","status":"budget_exhausted"})");
-  const auto text = stored_result_text("s1", answer, false, {});
-  EXPECT_EQ(text, R"({"id":"s1","bound":"cancelled","status":"budget_exhausted"})");
+  auto answer = json_response(200, R"({"bound":"deadline","status":"budget_exhausted"})");
+  answer.outcome = "budget_exhausted";
+  for (const bool cancel_asked : {false, true})
+    EXPECT_EQ(stored_result_text("s1", answer, cancel_asked, {}),
+              R"({"id":"s1","bound":"deadline","status":"budget_exhausted"})");
+}
+
+// A search cut by the cancel answers 200: it ended cancelled only when the flag was set and its
+// bound is the cancel, and then it is stored as a cancelled job, like an induction's 499.
+TEST(JobJson, ASequenceCutByItsCancelIsStoredCancelledWithItsProgress) {
+  auto cut = json_response(200, R"({"bound":"cancelled","draws":0,"status":"budget_exhausted"})");
+  cut.outcome = "budget_exhausted";
+  EXPECT_TRUE(ended_cancelled(JobKind::sequence, cut, true));
+  EXPECT_FALSE(ended_cancelled(JobKind::sequence, cut, false));
+  EXPECT_FALSE(ended_cancelled(JobKind::induction, cut, true)) << "an induction's 200 is finished";
+  const JobProgress progress{JobKind::sequence, 7, std::nullopt};
+  EXPECT_EQ(json::parse(stored_result_text("s2", cut, true, progress)),
+            json({{"id", "s2"}, {"status", "cancelled"}, {"progress", {{"evaluations", 7}}}}));
+  EXPECT_EQ(stored_result_text("s2", cut, false, progress),
+            R"({"id":"s2","bound":"cancelled","draws":0,"status":"budget_exhausted"})");
+
+  auto solved = json_response(200, R"({"seed":0,"status":"solved"})");
+  solved.outcome = "solved";
+  EXPECT_FALSE(ended_cancelled(JobKind::sequence, solved, true));
+  const auto cancelled_problem = problem(499, "Client Closed Request", "cancelled", {}, "r");
+  for (const auto kind : {JobKind::sequence, JobKind::induction}) {
+    EXPECT_TRUE(ended_cancelled(kind, cancelled_problem, true));
+    EXPECT_FALSE(ended_cancelled(kind, cancelled_problem, false));
+  }
 }
 
 TEST(JobJson, AStoredInductionIsTheAnswerFinishedWithItsId) {

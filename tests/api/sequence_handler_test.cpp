@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "api/job_json.hpp"
 #include "api/json_writer.hpp"
 #include "api/library_json.hpp"
 #include "api/sequence_handler.hpp"
@@ -223,6 +225,29 @@ TEST(SequenceApi, BudgetExhaustedSaysWhichBound) {
   EXPECT_EQ(out["status"], "budget_exhausted");
   EXPECT_EQ(out["bound"], "max_evaluations");
   EXPECT_THAT(out["reason"].get<std::string>(), HasSubstr("max_evaluations"));
+}
+
+// A job tells a search its cancel cut short from one that ended by itself through
+// api::ended_cancelled, which reads the answer's first member: the real answers, cut and not.
+TEST(SequenceApi, ASearchCutByItsCancelFlagEndsCancelledAndOtherBoundsDoNot) {
+  const std::atomic<bool> cancel{true};
+  Context cancelled_context;
+  cancelled_context.cancel = &cancel;
+  const Response cut =
+      testing::answer_sequence_text(scene_request(0.72, 0.30, 0.50, -0.30).dump(), cancelled_context);
+  ASSERT_EQ(cut.status, 200) << cut.body;
+  EXPECT_EQ(json::parse(cut.body)["bound"], "cancelled") << cut.body;
+  EXPECT_TRUE(ended_cancelled(JobKind::sequence, cut, true));
+  EXPECT_FALSE(ended_cancelled(JobKind::sequence, cut, false));
+
+  json bounded = scene_request(0.72, 0.30, 0.50, -0.30);
+  bounded["options"]["max_evaluations"] = 3;
+  const Response exhausted = call(bounded);
+  ASSERT_EQ(json::parse(exhausted.body)["status"], "budget_exhausted");
+  EXPECT_FALSE(ended_cancelled(JobKind::sequence, exhausted, true)) << exhausted.body;
+  const Response solved = call(scene_request(0.72, 0.30, 0.50, -0.30));
+  ASSERT_EQ(json::parse(solved.body)["status"], "solved");
+  EXPECT_FALSE(ended_cancelled(JobKind::sequence, solved, true)) << "solved before the cancel reached it";
 }
 
 // Every bad field is a 422 problem+json naming it.

@@ -2,7 +2,10 @@
 // is busy, runs with its progress visible, ends as the text stored under its result key, is
 // cancelled while queued or running, is refused when the pool's queue is full (leaving nothing
 // behind), and its result is deleted once. The work is the test's own, so each state is held as
-// long as the test needs it.
+// long as the test needs it. With a shared queue (an in-memory one with the PostgreSQL queue's
+// semantics) a job is claimed, run and completed into the store by this replica's runner, is
+// cancelled through another replica, and is given back to the queue, not ended, when this replica
+// shuts down during it: a sequence search cut short answers 200, and is given back all the same.
 #include "server/jobs/job_lifecycle.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +20,9 @@
 #include <nlohmann/json.hpp>
 
 #include "api/problem.hpp"
+#include "api/sequence_handler.hpp"
 #include "support/server/in_process_server.hpp"
+#include "support/server/memory_job_queue.hpp"
 
 namespace mpseq::testing {
 namespace {
@@ -89,8 +94,10 @@ class JobLifecycleTest : public ::testing::Test {
 
   server::Metrics metrics_;
   server::EvaluationPool pool_{1, 1};
-  server::JobRegistry registry_;
+  // Declared before the lifecycle, so that they outlive the jobs the pool may still end.
   api::MemoryResourceStore store_;
+  testing::MemoryJobQueue queue_{store_};
+  server::JobRegistry registry_;
   SteeredWork steered_;
   PoolGate gate_;
   std::atomic<int> reads_{0};
@@ -263,6 +270,158 @@ TEST_F(JobLifecycleTest, CancelAllStopsARunningJob) {
   ASSERT_TRUE(found && found->ended());
   EXPECT_EQ(json::parse(found->result)["status"], "cancelled");
   EXPECT_EQ(jobs_.active(), 0u);
+}
+
+// A sequence search that runs until it is cancelled (docs/api.md's busy example): the real handler,
+// whose answer when cut short is 200 budget_exhausted with "bound": "cancelled".
+JobLifecycle::Work busy_sequence() {
+  const auto body = std::make_shared<const json>(json::parse(R"({
+    "grammar": {"name": "busy", "start": ["S"],
+                "rules": [{"lhs": "S", "rhs": ["S", "S"], "p": 0.5}, {"lhs": "S", "rhs": ["step"], "p": 0.5}]},
+    "library": {"name": "line", "dims": ["x"],
+                "primitives": {"step": {"type": "promp", "basis": {"n": 2}, "mean": [0.0, 0.0],
+                                        "cov": [[1.0, 0.0], [0.0, 1.0]], "noise": 1e-6}}},
+    "transition": {"x": 0.0}, "viapoints": [{"point": {"x": 50.0}}],
+    "options": {"deadline_ms": 60000, "max_evaluations": 1000000000, "max_depth": 40}})"));
+  return [body](const api::Context& context) { return api::answer_sequence_body(*body, context, "rid"); };
+}
+
+// This replica (the fixture's lifecycle) on a shared queue, with its runner claiming for it as
+// `mpseq serve --store postgresql://…` wires them.
+class SharedJobLifecycleTest : public JobLifecycleTest {
+ protected:
+  SharedJobLifecycleTest() {
+    jobs_.attach_runner(&runner_);
+    runner_.start();
+  }
+  ~SharedJobLifecycleTest() override {
+    // As serve drains: no more claims, then the jobs stopped, then the pool, before the runner goes.
+    runner_.stop_claiming();
+    steered_.release();
+    jobs_.cancel_all();
+    pool_.shutdown();
+  }
+  // Polls until `done(found)` holds for the job (or a minute passed); the last found.
+  template <class Done>
+  Expected<JobLifecycle::Found> until(JobLifecycle& jobs, Job::Kind kind, const std::string& id, Done done) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+    for (;;) {
+      auto found = jobs.find(kind, id);
+      if (!found || done(*found) || std::chrono::steady_clock::now() > give_up) return found;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  static bool running_with_progress(const JobLifecycle::Found& f) {
+    return f.status == "running" && f.progress.count > 0;
+  }
+
+  static constexpr std::chrono::milliseconds kLease{300};
+  server::SharedJobRunner runner_{
+      queue_, metrics_, kLease, [this] { return pool_.queued() == 0 && pool_.running() < pool_.threads(); },
+      [this](const server::ClaimedJob& claimed) { return jobs_.start_claimed(claimed); }};
+};
+
+// Another replica on the same queue and store that claims nothing (its runner is not started): what
+// it finds and cancels, it finds and cancels through the queue.
+struct OtherReplica {
+  explicit OtherReplica(testing::MemoryJobQueue& queue, api::MemoryResourceStore& store,
+                        server::Metrics& metrics)
+      : runner(
+            queue, metrics, std::chrono::milliseconds(300), [] { return false; },
+            [](const server::ClaimedJob&) { return std::shared_ptr<Job>(); }),
+        jobs(pool, registry, metrics,
+             [](Job::Kind, std::shared_ptr<const json>, const std::string&) {
+               return Expected<JobLifecycle::Work>(Error::invalid("this replica runs nothing"));
+             },
+             {}) {
+    jobs.attach_store(&store);
+    jobs.attach_runner(&runner);
+  }
+  server::EvaluationPool pool{1, 1};
+  server::JobRegistry registry;
+  server::SharedJobRunner runner;
+  JobLifecycle jobs;
+};
+
+TEST_F(SharedJobLifecycleTest, ASharedJobIsClaimedRunAndCompletedIntoTheSharedStore) {
+  steered_.evaluations = 5;
+  auto submitted = submit();
+  ASSERT_TRUE(submitted) << submitted.error().message;
+  EXPECT_EQ(submitted->status, "queued");
+  ASSERT_TRUE(steered_.wait_started());
+  EXPECT_EQ(queue_.state(submitted->id).state, "running");
+  OtherReplica other(queue_, store_, metrics_);
+  // The other replica sees the progress this one renews into the queue.
+  auto seen = until(other.jobs, Job::Kind::sequence, submitted->id, running_with_progress);
+  ASSERT_TRUE(seen) << seen.error().message;
+  EXPECT_EQ(seen->status, "running");
+  EXPECT_EQ(seen->progress.count, 5u);
+  steered_.release();
+  auto found = until(other.jobs, Job::Kind::sequence, submitted->id, [](const auto& f) { return f.ended(); });
+  ASSERT_TRUE(found && found->ended());
+  EXPECT_EQ(json::parse(found->result), json({{"id", submitted->id}, {"status", "solved"}, {"draws", 1}}));
+  EXPECT_EQ(queue_.state(submitted->id).state, "") << "completion forgets the job";
+  EXPECT_EQ(reads_, 1) << "read once, by the replica that claimed it";
+}
+
+TEST_F(SharedJobLifecycleTest, ASequenceCancelledThroughAnotherReplicaEndsCancelledWithItsProgress) {
+  next_read_ = busy_sequence();
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(until(jobs_, Job::Kind::sequence, submitted->id, running_with_progress).value().status ==
+              "running");
+  OtherReplica other(queue_, store_, metrics_);
+  auto removal = other.jobs.cancel_or_delete(Job::Kind::sequence, submitted->id);
+  ASSERT_TRUE(removal) << removal.error().message;
+  EXPECT_EQ(*removal, JobLifecycle::Removal::cancelling);
+  // The cancel reaches this replica at its next renewal; the search stops and ends cancelled.
+  auto found = until(other.jobs, Job::Kind::sequence, submitted->id, [](const auto& f) { return f.ended(); });
+  ASSERT_TRUE(found && found->ended()) << (found ? found->status : found.error().message);
+  const auto result = json::parse(found->result);
+  EXPECT_EQ(result["status"], "cancelled") << found->result.substr(0, 500);
+  EXPECT_EQ(result.size(), 3u) << found->result.substr(0, 500);
+  EXPECT_GT(result["progress"]["evaluations"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(queue_.state(submitted->id).state, "");
+}
+
+// The bug this guards: a search cut by the shutdown answers 200 (budget_exhausted, bound
+// cancelled), and was stored as that result rather than handed on.
+TEST_F(SharedJobLifecycleTest, ShutdownDuringASharedSequenceGivesItBackForAnotherReplica) {
+  next_read_ = busy_sequence();
+  auto submitted = submit();
+  ASSERT_TRUE(submitted);
+  ASSERT_EQ(until(jobs_, Job::Kind::sequence, submitted->id, running_with_progress).value().status,
+            "running");
+  runner_.stop_claiming();
+  jobs_.cancel_all();
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (jobs_.active() > 0 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(jobs_.active(), 0u);
+  EXPECT_EQ(queue_.state(submitted->id).state, "queued");
+  EXPECT_FALSE(store_.sequence(submitted->id).value()) << "no result: the job is not over";
+  OtherReplica other(queue_, store_, metrics_);
+  EXPECT_EQ(other.jobs.find(Job::Kind::sequence, submitted->id).value().status, "queued");
+  // The next replica to claim it gets the job as it was submitted.
+  auto claimed = queue_.claim("next", std::chrono::seconds(10));
+  ASSERT_TRUE(claimed && *claimed);
+  EXPECT_EQ((*claimed)->id, submitted->id);
+  EXPECT_EQ((*claimed)->kind, "sequence");
+  EXPECT_EQ(json::parse((*claimed)->request), json({{"n", 1}}));
+  EXPECT_FALSE((*claimed)->cancel);
+}
+
+TEST_F(SharedJobLifecycleTest, ShutdownDuringASharedInductionGivesItBackToo) {
+  auto submitted = submit(Job::Kind::induction);
+  ASSERT_TRUE(submitted);
+  ASSERT_TRUE(steered_.wait_started());
+  runner_.stop_claiming();
+  jobs_.cancel_all();  // the steered work answers 499, as a cancelled induction does
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (jobs_.active() > 0 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(queue_.state(submitted->id).state, "queued");
+  EXPECT_FALSE(store_.sequence(JobLifecycle::result_key(Job::Kind::induction, submitted->id)).value());
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Asynchronous sequence jobs over HTTP: submitted ("wait": false) they answer 202 with a Location,
 // are polled while queued or running, and end as the stored result the synchronous request gives;
-// a job cancelled while queued ends with its budget cut by the cancel; a full pool is 503 +
-// Retry-After; a finished result is deleted once.
+// a job cancelled while queued ends cancelled; a full pool is 503 + Retry-After; a finished result
+// is deleted once.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -110,12 +110,12 @@ TEST_F(SequenceJobRoutes, AJobCancelledWhileQueuedEndsCancelled) {
   EXPECT_EQ(json::parse(r->body)["status"], "cancelling");
   EXPECT_EQ(get(location)["status"], "cancelling");
   gate.open();
-  // A cancelled search is a result: its budget ran out, by the caller's cancel, with nothing found.
+  // Cut by the caller's cancel, the search ends cancelled, as an induction does, with what it had
+  // evaluated: the one evaluation that found the cancel, as it was cancelled before it began.
   const auto result = finished(location);
-  EXPECT_EQ(result["status"], "budget_exhausted") << result.dump().substr(0, 2000);
-  EXPECT_EQ(result["bound"], "cancelled");
-  EXPECT_EQ(result["draws"], 0);
-  EXPECT_TRUE(result["sequences"].empty());
+  const auto id = location.substr(location.rfind('/') + 1);
+  EXPECT_EQ(result, json({{"id", id}, {"status", "cancelled"}, {"progress", {{"evaluations", 1}}}}))
+      << result.dump().substr(0, 2000);
 }
 
 TEST_F(SequenceJobRoutes, AFullPoolIs503WithRetryAfter) {
