@@ -20,6 +20,9 @@ struct Problems {
   void add(std::string where, std::string message) {
     if (list.size() < 200) list.push_back({std::move(where), std::move(message)});
   }
+  void add_all(const Error& error) {
+    for (const auto& p : error.problems) add(p.where, p.message);
+  }
   Error error(ErrorCode code = ErrorCode::invalid_input) const {
     std::string message = list.front().where + ": " + list.front().message;
     if (list.size() > 1) message += " (and " + std::to_string(list.size() - 1) + " more problems)";
@@ -33,11 +36,9 @@ void read_terminal_list(const json& j, const std::string& where, std::vector<std
     problems.add(where, "must be an array of terminal names");
     return;
   }
-  if (j.size() > induction::limits::kMaxSequenceSymbols) {
-    problems.add(where, "a demonstration of " + std::to_string(j.size()) + " terminals; at most " +
-                            std::to_string(induction::limits::kMaxSequenceSymbols) + " are learned from");
-    return;
-  }
+  // Before the terminals, so an overlong demonstration is one problem, not one per terminal.
+  if (auto length = induction::check_demonstration_length(j.size(), where); !length)
+    return problems.add_all(length.error());
   for (std::size_t k = 0; k < j.size(); ++k) {
     if (!j[k].is_string()) {
       problems.add(pointer_append(where, k), "must be a terminal name (a string)");
@@ -57,11 +58,8 @@ void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problem
     problems.add("/sequences", "is required: an array of demonstrations, each an array of terminal names");
     return;
   }
-  if (it->size() > induction::limits::kMaxSequences) {
-    problems.add("/sequences",
-                 "more than " + std::to_string(induction::limits::kMaxSequences) + " demonstrations");
-    return;
-  }
+  if (auto count = induction::check_demonstration_count(it->size(), "/sequences"); !count)
+    return problems.add_all(count.error());
   for (std::size_t k = 0; k < it->size(); ++k) {
     const auto& entry = (*it)[k];
     const auto where = pointer_append("/sequences", k);
@@ -79,12 +77,15 @@ void read_sequences(const json& body, induction::SequenceCorpus& corpus, Problem
         read_terminal_list(entry["sequence"], where + "/sequence", sequence.terminals, problems);
       if (entry.contains("count")) {
         const auto& c = entry["count"];
-        if (!c.is_number_integer() || c.get<long long>() < 1 ||
-            c.get<unsigned long long>() > induction::limits::kMaxCount)
-          problems.add(where + "/count",
-                       "must be an integer from 1 to " + std::to_string(induction::limits::kMaxCount));
+        // A negative or fractional count is as wrong as 0: the engine's sentence for all of them.
+        const std::uint64_t count =
+            c.is_number_unsigned() || (c.is_number_integer() && c.get<long long>() > 0)
+                ? c.get<std::uint64_t>()
+                : 0;
+        if (auto defect = induction::count_defect(count); !defect.empty())
+          problems.add(where + "/count", std::move(defect));
         else
-          sequence.count = c.get<std::uint64_t>();
+          sequence.count = count;
       }
     } else {
       problems.add(where, "must be an array of terminal names or {\"sequence\": [...], \"count\": N}");

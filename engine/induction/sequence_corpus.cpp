@@ -24,7 +24,30 @@ Error problems_error(std::vector<Problem> problems) {
   return Error::invalid(std::move(message), std::move(problems));
 }
 
+// The problem as the corpus's error, the place leading the sentence.
+Error limit_error(const std::string& where, std::string message) {
+  return Error{ErrorCode::limit_exceeded,
+               (where.empty() ? "" : where + ": ") + message,
+               {Problem{where, std::move(message)}}};
+}
+
 }  // namespace
+
+Expected<void> check_demonstration_count(std::size_t count, const std::string& where) {
+  if (count <= limits::kMaxSequences) return {};
+  return limit_error(where, "more than " + std::to_string(limits::kMaxSequences) + " demonstrations");
+}
+
+Expected<void> check_demonstration_length(std::size_t length, const std::string& where) {
+  if (length <= limits::kMaxSequenceSymbols) return {};
+  return limit_error(where, "a demonstration of " + std::to_string(length) + " terminals; at most " +
+                                std::to_string(limits::kMaxSequenceSymbols) + " are learned from");
+}
+
+std::string count_defect(std::uint64_t count) {
+  if (count >= 1 && count <= limits::kMaxCount) return {};
+  return "must be an integer from 1 to " + std::to_string(limits::kMaxCount);
+}
 
 Expected<void> check_corpus(const SequenceCorpus& corpus) {
   std::vector<Problem> problems;
@@ -32,24 +55,14 @@ Expected<void> check_corpus(const SequenceCorpus& corpus) {
     add(problems, "", "no demonstrations: give at least one sequence of terminals");
     return problems_error(std::move(problems));
   }
-  if (corpus.sequences.size() > limits::kMaxSequences)
-    return Error{ErrorCode::limit_exceeded,
-                 "more than " + std::to_string(limits::kMaxSequences) + " demonstrations",
-                 {Problem{"", "at most " + std::to_string(limits::kMaxSequences) + " demonstrations"}}};
+  if (auto count = check_demonstration_count(corpus.sequences.size(), ""); !count) return count.error();
   std::size_t total = 0;
   std::set<std::string_view> terminals;
   std::set<std::vector<std::string>> distinct;
   for (const auto& s : corpus.sequences) {
     if (s.terminals.empty()) add(problems, s.where, "an empty demonstration: give at least one terminal");
-    if (s.terminals.size() > limits::kMaxSequenceSymbols)
-      return Error{
-          ErrorCode::limit_exceeded,
-          (s.where.empty() ? "" : s.where + ": ") + std::string("a demonstration of ") +
-              std::to_string(s.terminals.size()) + " terminals; at most " +
-              std::to_string(limits::kMaxSequenceSymbols) + " are learned from",
-          {Problem{s.where, "at most " + std::to_string(limits::kMaxSequenceSymbols) + " terminals"}}};
-    if (s.count < 1 || s.count > limits::kMaxCount)
-      add(problems, s.where, "count must be between 1 and " + std::to_string(limits::kMaxCount));
+    if (auto length = check_demonstration_length(s.terminals.size(), s.where); !length) return length.error();
+    if (auto defect = count_defect(s.count); !defect.empty()) add(problems, s.where, "count " + defect);
     total += s.terminals.size();
     for (const auto& t : s.terminals) {
       if (auto defect = grammar::name_defect(t); !defect.empty())
@@ -102,14 +115,10 @@ Expected<SequenceCorpus> parse_sequences_text(std::string_view text) {
     }
     directives += '\n';
     if (first == std::string_view::npos) continue;
-    if (corpus.sequences.size() >= limits::kMaxSequences)
-      return Error{ErrorCode::limit_exceeded,
-                   std::to_string(line.number) + ": more than " + std::to_string(limits::kMaxSequences) +
-                       " demonstrations",
-                   {Problem{std::to_string(line.number),
-                            "at most " + std::to_string(limits::kMaxSequences) + " demonstrations"}}};
     DemonstratedSequence sequence;
     sequence.where = std::to_string(line.number);
+    if (auto count = check_demonstration_count(corpus.sequences.size() + 1, sequence.where); !count)
+      return count.error();
     std::size_t at = first;
     while (at < content.size()) {
       const auto end = std::min(content.find_first_of(" \t", at), content.size());

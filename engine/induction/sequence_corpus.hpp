@@ -25,6 +25,15 @@ struct SequenceCorpus {
   std::map<std::string, std::string> terminal_where;
 };
 
+// The limits a reader checks before it reads what they bound, each the only check of its limit
+// (check_corpus and both readers call them): more than limits::kMaxSequences demonstrations, or a
+// demonstration of more than limits::kMaxSequenceSymbols terminals, is limit_exceeded at `where`.
+Expected<void> check_demonstration_count(std::size_t count, const std::string& where);
+Expected<void> check_demonstration_length(std::size_t length, const std::string& where);
+
+// What is wrong with a demonstration's count (it must be from 1 to limits::kMaxCount), or empty.
+std::string count_defect(std::uint64_t count);
+
 // Checks what every reader must: at least one demonstration, no empty one, valid terminal names,
 // counts of at least 1, and the limits of limits.hpp. Every problem at its place.
 Expected<void> check_corpus(const SequenceCorpus& corpus);

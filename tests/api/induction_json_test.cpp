@@ -1,6 +1,7 @@
 // The induction request in JSON: the demonstrations document and the options, every problem named
 // by its JSON pointer.
 #include "api/induction_json.hpp"
+#include "engine/induction/limits.hpp"
 #include "induction/fixtures.hpp"
 
 namespace mpseq::induction::testing {
@@ -32,6 +33,55 @@ TEST(Corpus, TheJsonFormNamesEveryProblemByPointer) {
   EXPECT_EQ(pointers(R"({"sequences": [["a"]], "terminals": {"a": {"keywords": "x"}}})"),
             std::vector<std::string>{"/terminals/a/keywords"});
   EXPECT_FALSE(read(R"({"sequences": [["a"]])"));  // malformed JSON
+}
+
+// The limits of a corpus as the JSON form answers them: each problem at its pointer with the engine's
+// sentence (induction::check_demonstration_count, check_demonstration_length, count_defect), the
+// terminals of an overlong demonstration not read at all.
+TEST(Corpus, TheJsonFormAnswersTheCorpusLimitsAtTheirPointers) {
+  const auto error_of = [](const nlohmann::json& body) {
+    auto r = api::read_sequences_document(body.dump());
+    EXPECT_FALSE(r) << body.dump().substr(0, 80);
+    return r ? Error{} : r.error();
+  };
+  const auto expect = [](const Error& e, const std::string& message,
+                         const std::vector<std::pair<std::string, std::string>>& problems) {
+    EXPECT_EQ(e.code, ErrorCode::invalid_input);
+    EXPECT_EQ(e.message, message);
+    ASSERT_EQ(e.problems.size(), problems.size()) << e.message;
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      EXPECT_EQ(e.problems[k].where, problems[k].first);
+      EXPECT_EQ(e.problems[k].message, problems[k].second);
+    }
+  };
+  const std::size_t longest = limits::kMaxSequenceSymbols;
+  const std::string too_long = "a demonstration of " + std::to_string(longest + 1) + " terminals; at most " +
+                               std::to_string(longest) + " are learned from";
+  expect(error_of({{"sequences", {std::vector<std::string>(longest + 1, "a b"), {"x@"}}}}),
+         "/sequences/0: " + too_long + " (and 1 more problems)",
+         {{"/sequences/0", too_long},
+          {"/sequences/1/0",
+           "terminal contains a character other than letters, "
+           "digits, '_', '.' and '-'"}});
+  expect(error_of({{"sequences", {{{"sequence", std::vector<int>(longest + 1, 1)}}}}}),
+         "/sequences/0/sequence: " + too_long, {{"/sequences/0/sequence", too_long}});
+  const std::string count_range = "must be an integer from 1 to " + std::to_string(limits::kMaxCount);
+  for (const nlohmann::json& count : {nlohmann::json(0), nlohmann::json(limits::kMaxCount + 1),
+                                      nlohmann::json(-3), nlohmann::json(2.5), nlohmann::json("2")})
+    expect(error_of({{"sequences", {{{"sequence", {"a"}}, {"count", count}}}}}),
+           "/sequences/0/count: " + count_range, {{"/sequences/0/count", count_range}});
+  nlohmann::json many = nlohmann::json::array();
+  for (std::size_t k = 0; k <= limits::kMaxSequences; ++k) many.push_back(7);
+  const std::string too_many = "more than " + std::to_string(limits::kMaxSequences) + " demonstrations";
+  expect(error_of({{"sequences", many}}), "/sequences: " + too_many, {{"/sequences", too_many}});
+  // At the limits, the count and the length are read.
+  auto at_limits = api::read_sequences_document(
+      nlohmann::json(
+          {{"sequences",
+            {{{"sequence", std::vector<std::string>(longest, "a")}, {"count", limits::kMaxCount}}}}})
+          .dump());
+  ASSERT_TRUE(at_limits) << at_limits.error().message;
+  EXPECT_EQ(at_limits->sequences[0].count, limits::kMaxCount);
 }
 
 TEST(Corpus, RequestOptionsAreCheckedWithTheirPointers) {

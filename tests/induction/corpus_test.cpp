@@ -62,6 +62,63 @@ TEST(Corpus, AProblemFarIntoALongTextNamesItsLineAndCharacterColumn) {
   EXPECT_NE(problems[1].message.find("'b@c'"), std::string::npos) << problems[1].message;
 }
 
+void expect_same_error(const Error& got, const Error& expected) {
+  EXPECT_EQ(got.code, expected.code);
+  EXPECT_EQ(got.message, expected.message);
+  ASSERT_EQ(got.problems.size(), expected.problems.size()) << got.message;
+  for (std::size_t k = 0; k < got.problems.size(); ++k) {
+    EXPECT_EQ(got.problems[k].where, expected.problems[k].where);
+    EXPECT_EQ(got.problems[k].message, expected.problems[k].message);
+  }
+}
+
+// Each limit of a corpus has one check: the limit itself is accepted, one more refused at the place
+// given, and check_corpus and the text form refuse with exactly that error.
+TEST(Corpus, EachLimitIsCheckedInOnePlace) {
+  EXPECT_TRUE(check_demonstration_count(limits::kMaxSequences, ""));
+  EXPECT_TRUE(check_demonstration_length(limits::kMaxSequenceSymbols, "/x"));
+  EXPECT_EQ(count_defect(1), "");
+  EXPECT_EQ(count_defect(limits::kMaxCount), "");
+  const std::string range = "must be an integer from 1 to " + std::to_string(limits::kMaxCount);
+  EXPECT_EQ(count_defect(0), range);
+  EXPECT_EQ(count_defect(limits::kMaxCount + 1), range);
+
+  const auto too_many = check_demonstration_count(limits::kMaxSequences + 1, "");
+  ASSERT_FALSE(too_many);
+  EXPECT_EQ(too_many.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(too_many.error().message,
+            "more than " + std::to_string(limits::kMaxSequences) + " demonstrations");
+  const auto too_long = check_demonstration_length(limits::kMaxSequenceSymbols + 1, "/x");
+  ASSERT_FALSE(too_long);
+  EXPECT_EQ(too_long.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(too_long.error().message,
+            "/x: a demonstration of " + std::to_string(limits::kMaxSequenceSymbols + 1) +
+                " terminals; at most " + std::to_string(limits::kMaxSequenceSymbols) + " are learned from");
+  ASSERT_EQ(too_long.error().problems.size(), 1u);
+  EXPECT_EQ(too_long.error().problems[0].where, "/x");
+
+  SequenceCorpus corpus;
+  corpus.sequences.push_back({std::vector<std::string>(limits::kMaxSequenceSymbols + 1, "a"), 1, "/x"});
+  expect_same_error(check_corpus(corpus).error(), too_long.error());
+  corpus.sequences = {{{"a"}, 0, "/y"}};
+  const auto zero = check_corpus(corpus);
+  ASSERT_FALSE(zero);
+  ASSERT_EQ(zero.error().problems.size(), 1u);
+  EXPECT_EQ(zero.error().problems[0].where, "/y");
+  EXPECT_EQ(zero.error().problems[0].message, "count " + range);
+  corpus.sequences.assign(limits::kMaxSequences + 1, {{"a"}, 1, ""});
+  expect_same_error(check_corpus(corpus).error(), too_many.error());
+
+  // The text form stops at the first line beyond the limit, named by its number.
+  std::string text;
+  for (std::size_t k = 0; k <= limits::kMaxSequences; ++k) text += "a\n";
+  const std::string line = std::to_string(limits::kMaxSequences + 1);
+  expect_same_error(parse_sequences_text(text).error(),
+                    check_demonstration_count(limits::kMaxSequences + 1, line).error());
+  EXPECT_EQ(parse_sequences_text(text).error().message,
+            line + ": more than " + std::to_string(limits::kMaxSequences) + " demonstrations");
+}
+
 TEST(Corpus, ASingleSymbolDemonstrationIsLearnedAsIs) {
   const auto result = learn(corpus_of(std::vector<std::string>{"home", "home", "pick place home"}));
   const auto g = build(result.grammar);
