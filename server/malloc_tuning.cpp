@@ -2,21 +2,47 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <thread>
 
 namespace mpseq::server {
 namespace {
 
 constexpr const char* kMarker = "MPSEQ_MALLOC_TUNED";  // set for the re-executed process: no loop
+constexpr std::string_view kMallocPrefix = "glibc.malloc.";
 
-bool sets_tcache_count(const char* tunables) {
-  return tunables && std::strstr(tunables, "glibc.malloc.tcache_count") != nullptr;
+// Whether the colon-separated `tunables` set `name` (e.g. "glibc.malloc.arena_max").
+bool sets(std::string_view tunables, std::string_view name) {
+  while (!tunables.empty()) {
+    const auto colon = tunables.find(':');
+    const auto item = tunables.substr(0, colon);
+    if (item.size() > name.size() && item.starts_with(name) && item[name.size()] == '=') return true;
+    if (colon == std::string_view::npos) break;
+    tunables.remove_prefix(colon + 1);
+  }
+  return false;
 }
 
 }  // namespace
+
+std::string serve_tunables(const char* tunables, unsigned cores) {
+  std::string value = tunables ? tunables : "";
+  const std::string ours[] = {
+      "glibc.malloc.tcache_count=" + std::to_string(kTcacheCount),
+      "glibc.malloc.arena_max=" + std::to_string(std::max<unsigned>(cores, kMinArenas)),
+      "glibc.malloc.hugetlb=1"};
+  for (const auto& tunable : ours) {
+    const std::string_view name = std::string_view(tunable).substr(0, tunable.find('='));
+    if (sets(value, name)) continue;
+    value += (value.empty() ? "" : ":") + tunable;
+  }
+  return value;
+}
 
 void tune_malloc(int argc, char** argv) {
 #if defined(__GLIBC__) && defined(__linux__)
@@ -24,14 +50,13 @@ void tune_malloc(int argc, char** argv) {
   if (std::getenv(kMarker)) return;
   if (const char* off = std::getenv("MPSEQ_MALLOC_TUNING"); off && std::strcmp(off, "off") == 0) return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (sets_tcache_count(tunables)) return;  // the operator's choice
   const std::optional<std::string> before = tunables ? std::optional<std::string>(tunables) : std::nullopt;
-  std::string value = before && !before->empty() ? *before + ":" : std::string();
-  value += "glibc.malloc.tcache_count=" + std::to_string(kTcacheCount);
+  const std::string value = serve_tunables(tunables, std::thread::hardware_concurrency());
+  if (value == before.value_or("")) return;  // the operator set all three
   if (setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0 && setenv(kMarker, "1", 1) == 0)
     execv("/proc/self/exe", argv);
   // Still here: the re-execution failed. Run untuned, with the environment as it was, so the
-  // configuration line says "glibc default" rather than a count this process never read.
+  // configuration line says what this process really read.
   if (before)
     setenv("GLIBC_TUNABLES", before->c_str(), 1);
   else
@@ -45,11 +70,16 @@ void tune_malloc(int argc, char** argv) {
 
 const char* malloc_tuning_in_effect() {
   static const std::string in_effect = [] {
-    const char* tunables = std::getenv("GLIBC_TUNABLES");
-    if (!sets_tcache_count(tunables)) return std::string("glibc default");
-    const char* at = std::strstr(tunables, "glibc.malloc.tcache_count=");
-    const char* end = std::strchr(at, ':');
-    return std::string(at, end ? end : at + std::strlen(at));
+    std::string_view tunables = std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "";
+    std::string malloc;
+    while (!tunables.empty()) {
+      const auto colon = tunables.find(':');
+      const auto item = tunables.substr(0, colon);
+      if (item.starts_with(kMallocPrefix)) malloc += (malloc.empty() ? "" : ":") + std::string(item);
+      if (colon == std::string_view::npos) break;
+      tunables.remove_prefix(colon + 1);
+    }
+    return malloc.empty() ? std::string("glibc default") : malloc;
   }();
   return in_effect.c_str();
 }

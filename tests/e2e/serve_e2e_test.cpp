@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -679,14 +680,29 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
   }
 }
 
-// `serve` re-executes itself once with glibc's per-thread cache raised (server/malloc_tuning.hpp),
-// keeps an operator's own count, and can be told not to; the configuration line says which.
-TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
-  const std::vector<std::pair<std::map<std::string, std::string>, std::string>> cases = {
-      {{}, "\"malloc\":\"glibc.malloc.tcache_count=200\""},
-      {{{"GLIBC_TUNABLES", "glibc.malloc.tcache_count=9"}}, "\"malloc\":\"glibc.malloc.tcache_count=9\""},
-      {{{"MPSEQ_MALLOC_TUNING", "off"}}, "\"malloc\":\"glibc default\""}};
-  for (const auto& [env, expected] : cases) {
+// `serve` re-executes itself once with glibc's malloc tuned (server/malloc_tuning.hpp), keeps each
+// tunable the operator set, and can be told not to; the configuration line says which. Where the
+// kernel leaves transparent huge pages to madvise, the tuned server's heap is advised for them.
+TEST(ServeMallocTest, ServeTunesGlibcsMallocUnlessTheOperatorChose) {
+  const std::string arenas =
+      "glibc.malloc.arena_max=" + std::to_string(std::max(2u, std::thread::hardware_concurrency()));
+  const std::string ours = "glibc.malloc.tcache_count=200:" + arenas + ":glibc.malloc.hugetlb=1";
+  const std::string all_theirs =
+      "glibc.malloc.tcache_count=9:glibc.malloc.arena_max=1:glibc.malloc.hugetlb=0";
+  struct Case {
+    std::map<std::string, std::string> env;
+    std::string malloc;  // the configuration line's "malloc"
+    bool re_executed;
+  };
+  const std::vector<Case> cases = {{{}, ours, true},
+                                   {{{"GLIBC_TUNABLES", "glibc.malloc.tcache_count=9"}},
+                                    "glibc.malloc.tcache_count=9:" + arenas + ":glibc.malloc.hugetlb=1",
+                                    true},
+                                   {{{"GLIBC_TUNABLES", all_theirs}}, all_theirs, false},
+                                   {{{"MPSEQ_MALLOC_TUNING", "off"}}, "glibc default", false}};
+  const bool thp_by_madvise =
+      read_text_file("/sys/kernel/mm/transparent_hugepage/enabled").find("[madvise]") != std::string::npos;
+  for (const auto& [env, malloc, re_executed] : cases) {
     const auto dir = make_temp_dir("mpseq-e2e-malloc");
     ServerProcess server(dir, {}, env);
     ASSERT_TRUE(server.wait_ready()) << server.log();
@@ -694,16 +710,19 @@ TEST(ServeMallocTest, ServeRaisesGlibcsThreadCacheUnlessTheOperatorChose) {
     auto h = c.Get("/healthz");
     ASSERT_TRUE(h);
     EXPECT_EQ(h->status, 200);
-    // The process serving is the re-executed one (same pid), with the count in its environment.
-    const std::string environ = read_text_file("/proc/" + std::to_string(server.pid()) + "/environ");
-    const bool tuned_here = environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos;
-    EXPECT_EQ(tuned_here, env.empty())
-        << "re-executed only when neither the operator nor the switch said otherwise";
-    if (env.empty()) {
-      EXPECT_NE(environ.find("GLIBC_TUNABLES=glibc.malloc.tcache_count=200"), std::string::npos);
+    // The process serving is the re-executed one (same pid). glibc cuts GLIBC_TUNABLES short in
+    // /proc/PID/environ as it reads it, so the configuration line says which tunables it had, and
+    // the last of them is seen at work in the heap's advice.
+    const std::string proc = "/proc/" + std::to_string(server.pid());
+    const std::string environ = read_text_file(proc + "/environ");
+    EXPECT_EQ(environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos, re_executed)
+        << "re-executed only when the operator left a tunable unset and did not switch it off";
+    if (thp_by_madvise) {
+      const bool advised = read_text_file(proc + "/smaps").find(" hg") != std::string::npos;
+      EXPECT_EQ(advised, malloc.find("hugetlb=1") != std::string::npos) << "huge pages advised by glibc";
     }
     EXPECT_EQ(server.terminate(), 0) << server.log();
-    EXPECT_NE(server.log().find(expected), std::string::npos) << server.log();
+    EXPECT_NE(server.log().find("\"malloc\":\"" + malloc + "\""), std::string::npos) << server.log();
     std::filesystem::remove_all(dir);
   }
 }
