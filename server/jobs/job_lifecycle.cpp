@@ -29,6 +29,12 @@ api::JobProgress progress_of(const Job& job) {
           std::isfinite(best) ? std::optional<double>(best) : std::nullopt};
 }
 
+// What a job not ended is at this moment: what its GET answers, and its 202 too.
+JobLifecycle::Found now_of(const Job& job) {
+  const char* status = job.cancel ? "cancelling" : job.state == Job::State::queued ? "queued" : "running";
+  return {status, progress_of(job), {}};
+}
+
 Error unknown(Job::Kind kind, const std::string& id) {
   return Error{ErrorCode::not_found,
                "no " + noun(kind) + " with id '" + id + "'",
@@ -60,12 +66,10 @@ Expected<JobLifecycle::Submitted> JobLifecycle::submit(Job::Kind kind,
   auto job = registry_.create(submitted.id, kind);
   if (!run(job, std::move(*work), request_id))
     return Error{ErrorCode::unavailable, "the evaluation queue is full; retry shortly"};
-  // An induction may already run (and have progress) by the time its answer is written: it says
-  // so. A sequence's first answer says it is queued with nothing done, as documented.
-  if (kind == Job::Kind::induction) {
-    if (job->state != Job::State::queued) submitted.status = "running";
-    submitted.progress = progress_of(*job);
-  }
+  // An idle thread may already run the job by the time its answer is written: the answer says so.
+  auto now = now_of(*job);
+  submitted.status = std::move(now.status);
+  submitted.progress = now.progress;
   return submitted;
 }
 
@@ -129,10 +133,8 @@ bool JobLifecycle::run(const std::shared_ptr<Job>& job, Work work, const std::st
 }
 
 Expected<JobLifecycle::Found> JobLifecycle::find(Job::Kind kind, const std::string& id) const {
-  if (auto job = registry_.find(id); job && job->state != Job::State::finished && job->kind == kind) {
-    const char* status = job->cancel ? "cancelling" : job->state == Job::State::queued ? "queued" : "running";
-    return Found{status, progress_of(*job), {}};
-  }
+  if (auto job = registry_.find(id); job && job->state != Job::State::finished && job->kind == kind)
+    return now_of(*job);
   if (runner_) {  // queued, or running on another replica
     auto shared = runner_->queue().status(id, noun(kind));
     if (!shared) return shared.take_error();

@@ -51,10 +51,10 @@ class JobLifecycle {
   // With a shared store: jobs go to its queue and `runner` claims them for this replica.
   void attach_runner(SharedJobRunner* runner) { runner_ = runner; }
 
-  // A job accepted: its id, and what its first status answer says.
+  // A job accepted: its id, and what it is as the answer is written (what a GET would say then).
   struct Submitted {
     std::string id;
-    std::string status;  // "queued" or "running"
+    std::string status;  // "queued", or "running" when a thread took it at once
     api::JobProgress progress;
   };
   // Queues the job. Errors: the request does not read; the pool's queue is full (`unavailable`);

@@ -116,8 +116,6 @@ class JobLifecycleTest : public ::testing::Test {
 TEST_F(JobLifecycleTest, ASubmittedJobEndsAsItsAnswerStoredWithItsId) {
   auto submitted = submit();
   ASSERT_TRUE(submitted) << submitted.error().message;
-  EXPECT_EQ(submitted->status, "queued");
-  EXPECT_EQ(submitted->progress.count, 0u);
   EXPECT_EQ(reads_, 1);
   steered_.release();
   auto found = ended(Job::Kind::sequence, submitted->id);
@@ -152,6 +150,51 @@ TEST_F(JobLifecycleTest, AJobIsQueuedWhileThePoolIsBusyThenRunsWithItsProgress) 
   steered_.release();
   found = ended(Job::Kind::sequence, submitted->id);
   ASSERT_TRUE(found && found->ended());
+}
+
+// The first answer says what the job is as it is written, as a GET then would, for both kinds.
+TEST_F(JobLifecycleTest, TheFirstAnswerOfAJobBehindABusyPoolSaysQueuedWithNothingDone) {
+  for (const auto kind : {Job::Kind::sequence, Job::Kind::induction}) {
+    PoolGate gate;
+    ASSERT_TRUE(pool_.try_submit(gate.task()));
+    auto submitted = submit(kind);
+    ASSERT_TRUE(submitted);
+    EXPECT_EQ(submitted->status, "queued");
+    EXPECT_EQ(submitted->progress.count, 0u);
+    EXPECT_EQ(submitted->progress.kind,
+              kind == Job::Kind::sequence ? api::JobKind::sequence : api::JobKind::induction);
+    EXPECT_EQ(jobs_.find(kind, submitted->id)->status, "queued");
+    gate.open();
+    steered_.release();
+    ASSERT_TRUE(ended(kind, submitted->id)->ended());
+    std::lock_guard lock(steered_.mutex);
+    steered_.released = false;
+    steered_.started = false;
+  }
+}
+
+// On an idle pool the thread may take the job before its answer is written: then the answer says
+// "running", with the progress made so far, whichever the kind. When it does is the scheduler's, so
+// the answer is checked against what the job was at either moment.
+TEST_F(JobLifecycleTest, TheFirstAnswerOfAJobAnIdleThreadTookSaysRunning) {
+  steered_.evaluations = 42;
+  for (const auto kind : {Job::Kind::sequence, Job::Kind::induction}) {
+    auto submitted = submit(kind);
+    ASSERT_TRUE(submitted);
+    if (submitted->status == "queued") {
+      EXPECT_EQ(submitted->progress.count, 0u);
+    } else {
+      EXPECT_EQ(submitted->status, "running");
+      EXPECT_TRUE(submitted->progress.count == 0u || submitted->progress.count == 42u);
+    }
+    ASSERT_TRUE(steered_.wait_started());
+    EXPECT_EQ(jobs_.find(kind, submitted->id)->status, "running");
+    steered_.release();
+    ASSERT_TRUE(ended(kind, submitted->id)->ended());
+    std::lock_guard lock(steered_.mutex);
+    steered_.released = false;
+    steered_.started = false;
+  }
 }
 
 TEST_F(JobLifecycleTest, AJobCancelledWhileQueuedNeverRunsItsWorkToTheEnd) {

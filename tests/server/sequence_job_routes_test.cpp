@@ -28,14 +28,20 @@ class SequenceJobRoutes : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_EQ(server_.upload_tictactoe(), ""); }
 
-  // Submits the request without waiting: its Location.
-  std::string submit() {
+  // Submits the request without waiting: its Location. The 202 says what the job is as it is
+  // written: queued behind a busy pool (`pool_busy`), else queued or already running.
+  std::string submit(bool pool_busy = false) {
     auto r = client_.Post("/v1/sequences", move_request(false).dump(), "application/json");
     EXPECT_TRUE(r);
     if (!r) return {};
     EXPECT_EQ(r->status, 202) << r->body;
     const auto body = json::parse(r->body);
-    EXPECT_EQ(body["status"], "queued");
+    if (pool_busy) {
+      EXPECT_EQ(body["status"], "queued");
+      EXPECT_EQ(body["progress"], json({{"evaluations", 0}}));
+    } else {
+      EXPECT_TRUE(body["status"] == "queued" || body["status"] == "running") << body.dump();
+    }
     EXPECT_EQ(r->get_header_value("Location"), "/v1/sequences/" + body["id"].get<std::string>());
     return r->get_header_value("Location");
   }
@@ -90,7 +96,7 @@ TEST_F(SequenceJobRoutes, ASubmittedJobEndsAsTheSynchronousAnswer) {
 TEST_F(SequenceJobRoutes, AJobWaitsInTheQueueWhileThePoolIsBusy) {
   PoolGate gate;
   ASSERT_TRUE(server_.block_pool(gate, /*queue_too=*/false));
-  const auto location = submit();
+  const auto location = submit(/*pool_busy=*/true);
   auto r = client_.Get(location);
   ASSERT_TRUE(r);
   EXPECT_EQ(json::parse(r->body)["status"], "queued");
@@ -103,7 +109,7 @@ TEST_F(SequenceJobRoutes, AJobWaitsInTheQueueWhileThePoolIsBusy) {
 TEST_F(SequenceJobRoutes, AJobCancelledWhileQueuedEndsCancelled) {
   PoolGate gate;
   ASSERT_TRUE(server_.block_pool(gate, /*queue_too=*/false));
-  const auto location = submit();
+  const auto location = submit(/*pool_busy=*/true);
   auto r = client_.Delete(location);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 202) << r->body;
