@@ -1,7 +1,7 @@
 // End-to-end: two real `mpseq serve` replicas on one real PostgreSQL (started by the test, see
 // tests/support/store/postgres_server.hpp). What one replica is told, the other knows: uploads, names,
 // deletes, sequence results, and jobs — polled and cancelled through either, and finished by the
-// survivor when the replica running one is killed. An outage of the database is answered 503 with
+// survivor when the replica running one is killed or shut down. An outage of the database is answered 503 with
 // Retry-After, and the replicas resume by themselves.
 #include <gtest/gtest.h>
 
@@ -63,7 +63,8 @@ class PostgresReplicas : public ::testing::Test {
     replica = std::make_unique<ServerProcess>(
         dirs_.back(), std::vector<std::string>{"--store", pg_->uri(database_), "--preload",
                                                source_dir() + "/examples/tictactoe", "--threads", "1",
-                                               "--job-lease-ms", "1500", "--deadline-ms", "3000"});
+                                               "--job-lease-ms", "1500", "--deadline-ms", "3000",
+                                               "--drain-timeout", "0"});
     ASSERT_TRUE(replica->wait_ready()) << replica->log();
   }
   httplib::Client client(const std::unique_ptr<ServerProcess>& replica) const {
@@ -188,6 +189,42 @@ TEST_F(PostgresReplicas, WhenTheReplicaRunningAJobIsKilledTheOtherFinishesIt) {
   EXPECT_EQ(end["status"], "finished") << end.dump();
   EXPECT_TRUE(end.contains("grammar")) << end.dump();
   EXPECT_EQ(metric_value(s.Get("/metrics")->body, "mpseq_job_lease_takeovers_total"), 1.0);
+  EXPECT_EQ(pg_->query(database_, "SELECT count(*) FROM jobs"), "0");
+}
+
+// A sequence search cut short by its replica's shutdown (SIGTERM, --drain-timeout 0: cancelled at
+// once) answers 200 budget_exhausted with bound "cancelled"; the job is given back rather than
+// completed as that, and the other replica runs the whole search, to the server's deadline.
+TEST_F(PostgresReplicas, ASequenceJobCutByItsReplicasShutdownIsRunByTheOther) {
+  auto a = client(a_);
+  const json busy = {
+      {"grammar",
+       {{"name", "busy"},
+        {"start", {"S"}},
+        {"rules", {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}}},
+      {"library", json::parse(R"({"name": "line", "dims": ["x"], "primitives": {"step": {"type": "promp",
+          "basis": {"n": 2}, "mean": [0.0, 0.0], "cov": [[1.0, 0.0], [0.0, 1.0]], "noise": 1e-6}}})")},
+      {"transition", {{"x", 0.0}}},
+      {"viapoints", {{{"point", {{"x", 50.0}}}}}},
+      {"wait", false},
+      {"options", {{"deadline_ms", 20000}, {"max_evaluations", 1000000000}, {"max_depth", 40}}}};
+  auto job = a.Post("/v1/sequences", busy.dump(), "application/json");
+  ASSERT_TRUE(job);
+  ASSERT_EQ(job->status, 202) << job->body;
+  const auto url = job->get_header_value("Location");
+  const auto running = poll_until(
+      a, url, [](const json& j) { return j["status"] == "running" && j["progress"]["evaluations"].get<int>() > 0; },
+      25ms);
+  ASSERT_EQ(running["status"], "running") << running.dump();
+  const bool on_a = metric_value(a.Get("/metrics")->body, "mpseq_jobs_active") == 1.0;
+  auto& victim = on_a ? a_ : b_;
+  auto& survivor = on_a ? b_ : a_;
+  EXPECT_EQ(victim->terminate(), 0) << victim->log();
+  victim.reset();
+  auto s = client(survivor);
+  const auto end = poll_to_end(s, url);
+  EXPECT_EQ(end["status"], "budget_exhausted") << end.dump().substr(0, 1000);
+  EXPECT_EQ(end["bound"], "deadline") << "the survivor ran the whole search: " << end.dump().substr(0, 1000);
   EXPECT_EQ(pg_->query(database_, "SELECT count(*) FROM jobs"), "0");
 }
 
