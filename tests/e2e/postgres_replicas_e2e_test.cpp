@@ -1,8 +1,8 @@
 // End-to-end: two real `mpseq serve` replicas on one real PostgreSQL (started by the test, see
 // tests/support/store/postgres_server.hpp). What one replica is told, the other knows: uploads, names,
 // deletes, sequence results, and jobs — polled and cancelled through either, and finished by the
-// survivor when the replica running one is killed or shut down. An outage of the database is answered 503 with
-// Retry-After, and the replicas resume by themselves.
+// survivor when the replica running one is killed or shut down. An outage of the database is answered 503
+// with Retry-After, and the replicas resume by themselves.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -61,10 +61,10 @@ class PostgresReplicas : public ::testing::Test {
   void start(std::unique_ptr<ServerProcess>& replica) {
     dirs_.push_back(make_temp_dir("mpseq-pg-e2e"));
     replica = std::make_unique<ServerProcess>(
-        dirs_.back(), std::vector<std::string>{"--store", pg_->uri(database_), "--preload",
-                                               source_dir() + "/examples/tictactoe", "--threads", "1",
-                                               "--job-lease-ms", "1500", "--deadline-ms", "3000",
-                                               "--drain-timeout", "0"});
+        dirs_.back(),
+        std::vector<std::string>{"--store", pg_->uri(database_), "--preload",
+                                 source_dir() + "/examples/tictactoe", "--threads", "1", "--job-lease-ms",
+                                 "1500", "--deadline-ms", "3000", "--drain-timeout", "0"});
     ASSERT_TRUE(replica->wait_ready()) << replica->log();
   }
   httplib::Client client(const std::unique_ptr<ServerProcess>& replica) const {
@@ -201,7 +201,8 @@ TEST_F(PostgresReplicas, ASequenceJobCutByItsReplicasShutdownIsRunByTheOther) {
       {"grammar",
        {{"name", "busy"},
         {"start", {"S"}},
-        {"rules", {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}}},
+        {"rules",
+         {{{"lhs", "S"}, {"rhs", {"S", "S"}}, {"p", 0.5}}, {{"lhs", "S"}, {"rhs", {"step"}}, {"p", 0.5}}}}}},
       {"library", json::parse(R"({"name": "line", "dims": ["x"], "primitives": {"step": {"type": "promp",
           "basis": {"n": 2}, "mean": [0.0, 0.0], "cov": [[1.0, 0.0], [0.0, 1.0]], "noise": 1e-6}}})")},
       {"transition", {{"x", 0.0}}},
@@ -213,7 +214,8 @@ TEST_F(PostgresReplicas, ASequenceJobCutByItsReplicasShutdownIsRunByTheOther) {
   ASSERT_EQ(job->status, 202) << job->body;
   const auto url = job->get_header_value("Location");
   const auto running = poll_until(
-      a, url, [](const json& j) { return j["status"] == "running" && j["progress"]["evaluations"].get<int>() > 0; },
+      a, url,
+      [](const json& j) { return j["status"] == "running" && j["progress"]["evaluations"].get<int>() > 0; },
       25ms);
   ASSERT_EQ(running["status"], "running") << running.dump();
   const bool on_a = metric_value(a.Get("/metrics")->body, "mpseq_jobs_active") == 1.0;
