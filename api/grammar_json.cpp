@@ -9,6 +9,7 @@
 #include "engine/grammar/names.hpp"
 #include "engine/grammar/nltk_import.hpp"
 #include "engine/grammar/notation.hpp"
+#include "engine/grammar/text_source.hpp"
 #include "engine/grammar/validation.hpp"
 
 namespace mpseq::api {
@@ -437,11 +438,7 @@ GrammarFormat detect_grammar_format(std::string_view document) {
 
 Expected<grammar::GrammarSpec> read_grammar_spec(std::string_view document, GrammarFormat format,
                                                  GrammarFormat* detected) {
-  if (document.size() > grammar::limits::kMaxDocumentBytes)
-    return Error{ErrorCode::limit_exceeded,
-                 "the grammar is " + std::to_string(document.size()) + " bytes; the limit is " +
-                     std::to_string(grammar::limits::kMaxDocumentBytes) + " bytes (8 MiB)",
-                 {Problem{"", "document larger than 8 MiB"}}};
+  if (auto size = grammar::check_document_size(document.size(), ""); !size) return size.error();
   if (format == GrammarFormat::automatic) format = detect_grammar_format(document);
   if (detected) *detected = format;
   switch (format) {

@@ -81,12 +81,16 @@ std::string character_at(std::string_view text, std::size_t byte_offset) {
   return std::string(text.substr(byte_offset, n == 0 ? 1 : n));
 }
 
+Expected<void> check_document_size(std::size_t bytes, const std::string& where) {
+  if (bytes <= limits::kMaxDocumentBytes) return {};
+  return Error{ErrorCode::limit_exceeded,
+               "the grammar is " + std::to_string(bytes) + " bytes; the limit is " +
+                   std::to_string(limits::kMaxDocumentBytes) + " bytes (8 MiB)",
+               {Problem{where, "document larger than 8 MiB"}}};
+}
+
 Expected<SourceText> split_source(std::string_view document) {
-  if (document.size() > limits::kMaxDocumentBytes)
-    return Error{ErrorCode::limit_exceeded,
-                 "the grammar is " + std::to_string(document.size()) + " bytes; the limit is " +
-                     std::to_string(limits::kMaxDocumentBytes) + " bytes (8 MiB)",
-                 {Problem{"1:1", "document larger than 8 MiB"}}};
+  if (auto size = check_document_size(document.size(), "1:1"); !size) return size.error();
   if (document.substr(0, 3) == "\xEF\xBB\xBF") document.remove_prefix(3);
 
   std::vector<SourceLine> lines;

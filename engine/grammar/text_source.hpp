@@ -43,6 +43,10 @@ class SourceText {
   std::vector<std::uint32_t> continuations_;  // [k]: continuation bytes before byte k * kBlock
 };
 
+// Refuses a grammar document of more than limits::kMaxDocumentBytes (limit_exceeded, at `where`):
+// the only check of that limit, which split_source and the JSON form's reader call before reading.
+Expected<void> check_document_size(std::size_t bytes, const std::string& where);
+
 // Splits `document` into lines after skipping a UTF-8 byte-order mark. Fails with located problems
 // (line:column) on invalid UTF-8, control characters other than tab, lines longer than
 // limits::kMaxLineBytes, or a document over limits::kMaxDocumentBytes.

@@ -131,6 +131,26 @@ TEST(GrammarJson, LoadGrammarTellsTheFormatsApartByContent) {
   EXPECT_FALSE(load_grammar(text, GrammarFormat::nltk).has_value());
 }
 
+// A document over 8 MiB is refused before its format is even detected, with grammar::
+// check_document_size's error located at the whole document (the JSON pointer "").
+TEST(GrammarJson, ADocumentOverTheSizeLimitIsRefusedWhateverItsFormat) {
+  const std::size_t bytes = grammar::limits::kMaxDocumentBytes + 1;
+  const std::string message =
+      "the grammar is " + std::to_string(bytes) + " bytes; the limit is 8388608 bytes (8 MiB)";
+  std::string json_form = "{\"rules\": []";
+  json_form += std::string(bytes - json_form.size() - 1, ' ') + "}";
+  ASSERT_EQ(json_form.size(), bytes);
+  for (const std::string& document : {json_form, std::string(bytes, '\n')}) {
+    auto spec = read_grammar_spec(document, GrammarFormat::automatic, nullptr);
+    ASSERT_FALSE(spec);
+    EXPECT_EQ(spec.error().code, ErrorCode::limit_exceeded);
+    EXPECT_EQ(spec.error().message, message);
+    ASSERT_EQ(spec.error().problems.size(), 1u);
+    EXPECT_EQ(spec.error().problems[0].where, "");
+    EXPECT_EQ(spec.error().problems[0].message, "document larger than 8 MiB");
+  }
+}
+
 TEST(GrammarJson, BadDocumentsAreLocatedErrorsNotCrashes) {
   EXPECT_EQ(load_grammar(std::string(50u << 20, '{')).error().code, ErrorCode::limit_exceeded);
   EXPECT_FALSE(load_grammar("{\"rules\": [").has_value());

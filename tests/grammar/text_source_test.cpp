@@ -2,6 +2,8 @@
 // in characters, the same from the text's table as counted from the line's start.
 #include "engine/grammar/text_source.hpp"
 
+#include "engine/grammar/limits.hpp"
+
 #include <string>
 #include <vector>
 
@@ -60,6 +62,26 @@ TEST(SourceText, AnEmptyDocumentIsOneEmptyLine) {
   ASSERT_TRUE(text.has_value());
   ASSERT_EQ(text->lines().size(), 1u);
   EXPECT_EQ(text->location(text->lines()[0], 0), "1:1");
+}
+
+// The document's size has one check: 8 MiB is read, a byte more refused at the place given, and
+// split_source refuses it with exactly that error, at the text's first character.
+TEST(SourceText, TheDocumentSizeIsCheckedInOnePlace) {
+  EXPECT_TRUE(check_document_size(limits::kMaxDocumentBytes, ""));
+  const auto refused = check_document_size(limits::kMaxDocumentBytes + 1, "1:1");
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(refused.error().message, "the grammar is " + std::to_string(limits::kMaxDocumentBytes + 1) +
+                                         " bytes; the limit is 8388608 bytes (8 MiB)");
+  const std::string document(limits::kMaxDocumentBytes + 1, '\n');
+  auto split = split_source(document);
+  ASSERT_FALSE(split);
+  EXPECT_EQ(split.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(split.error().message, refused.error().message);
+  ASSERT_EQ(split.error().problems.size(), 1u);
+  EXPECT_EQ(split.error().problems[0].where, "1:1");
+  EXPECT_EQ(split.error().problems[0].message, "document larger than 8 MiB");
+  EXPECT_TRUE(split_source(std::string(limits::kMaxDocumentBytes, '\n')));
 }
 
 }  // namespace
