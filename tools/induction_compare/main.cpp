@@ -200,8 +200,8 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
-  if (samples < 1 || samples > derivation::limits::kMaxSamples)
-    fail("--samples must be between 1 and " + std::to_string(derivation::limits::kMaxSamples));
+  if (auto problems = derivation::check_sample(samples, deep()); !problems.empty())
+    fail("--samples " + problems.front().message);
 
   const std::vector<Learner> learners = {
       {"induce",
