@@ -274,24 +274,23 @@ void read_recording(const json& entry, Eigen::Index dims, const std::string& at,
     return;
   }
   const auto& pts = entry["points"];
-  if (pts.size() < 2) {
-    problems.push_back({pointer_append(at, "points"), "a demonstration needs at least 2 samples"});
-    return;
-  }
   primitives::MovementRecording demo;
   if (!read_matrix(pts, pointer_append(at, "points"), static_cast<Eigen::Index>(pts.size()), dims,
                    demo.points, problems))
     return;
-  if (entry.contains("time")) {
-    const std::string tp = pointer_append(at, "time");
-    if (!read_vector(entry["time"], tp, static_cast<Eigen::Index>(pts.size()), demo.time, problems)) return;
-    for (Eigen::Index k = 1; k < demo.time.size(); ++k)
-      if (!(demo.time[k] > demo.time[k - 1])) {
-        problems.push_back({pointer_append(tp, static_cast<std::size_t>(k)), "time must increase strictly"});
-        return;
-      }
+  // What the numbers must be to learn from is the engine's to say, at this demonstration's pointer:
+  // the samples first, then, once they are right, their time.
+  auto wrong = primitives::recording_problem(demo, static_cast<int>(dims), at);
+  if (!wrong && entry.contains("time")) {
+    if (!read_vector(entry["time"], pointer_append(at, "time"), static_cast<Eigen::Index>(pts.size()),
+                     demo.time, problems))
+      return;
+    wrong = primitives::recording_problem(demo, static_cast<int>(dims), at);
   }
-  recordings.push_back(std::move(demo));
+  if (wrong)
+    problems.push_back(std::move(*wrong));
+  else
+    recordings.push_back(std::move(demo));
 }
 
 void read_recordings(const json& body, std::size_t dims,
@@ -299,10 +298,8 @@ void read_recordings(const json& body, std::size_t dims,
   const auto demos_it = body.find("demonstrations");
   if (demos_it == body.end() || !demos_it->is_array() || demos_it->empty()) {
     problems.push_back({"/demonstrations", "is required: a non-empty array of {\"time\"?, \"points\"}"});
-  } else if (demos_it->size() > static_cast<std::size_t>(primitives::limits::kMaxDemonstrations)) {
-    problems.push_back(
-        {"/demonstrations",
-         "more than " + std::to_string(primitives::limits::kMaxDemonstrations) + " demonstrations (limit)"});
+  } else if (auto count = primitives::check_demonstration_count(demos_it->size()); !count) {
+    problems.insert(problems.end(), count.error().problems.begin(), count.error().problems.end());
   } else if (dims > 0) {
     for (std::size_t i = 0; i < demos_it->size(); ++i)
       read_recording((*demos_it)[i], static_cast<Eigen::Index>(dims), pointer_append("/demonstrations", i),

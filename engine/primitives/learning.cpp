@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <Eigen/Cholesky>
@@ -17,28 +18,35 @@ Eigen::VectorXd demonstration_phases(const MovementRecording& demo) {
   return z;
 }
 
-Expected<void> check_demonstrations(const std::vector<MovementRecording>& demos, int dims) {
-  const auto at = [](std::size_t i, const std::string& field) {
-    return "/demonstrations/" + std::to_string(i) + (field.empty() ? "" : "/" + field);
+std::optional<Problem> recording_problem(const MovementRecording& demo, int dims, const std::string& where) {
+  const auto at = [&](const std::string& field, std::string message) {
+    return Problem{where + "/" + field, std::move(message)};
   };
+  if (demo.points.rows() < 2) return at("points", "a demonstration needs at least 2 samples");
+  if (demo.points.cols() != dims) return at("points", "every sample must give every dimension");
+  if (!demo.points.allFinite()) return at("points", "samples must be finite");
+  if (demo.time.size() == 0) return std::nullopt;
+  if (demo.time.size() != demo.points.rows()) return at("time", "needs one stamp per sample");
+  if (!demo.time.allFinite()) return at("time", "stamps must be finite");
+  for (Eigen::Index k = 1; k < demo.time.size(); ++k)
+    if (!(demo.time[k] > demo.time[k - 1]))
+      return at("time/" + std::to_string(k), "time must increase strictly");
+  return std::nullopt;
+}
+
+Expected<void> check_demonstration_count(std::size_t count) {
+  if (count <= static_cast<std::size_t>(limits::kMaxDemonstrations)) return {};
+  const std::string more = "more than " + std::to_string(limits::kMaxDemonstrations) + " demonstrations";
+  return Error{ErrorCode::limit_exceeded, more, {Problem{"/demonstrations", more + " (limit)"}}};
+}
+
+Expected<void> check_demonstrations(const std::vector<MovementRecording>& demos, int dims) {
   if (dims < 1) return Error::at("/dims", "at least one dimension is needed");
   if (demos.empty()) return Error::at("/demonstrations", "at least one demonstration is needed");
-  if (demos.size() > static_cast<std::size_t>(limits::kMaxDemonstrations))
-    return Error{ErrorCode::limit_exceeded,
-                 "more than " + std::to_string(limits::kMaxDemonstrations) + " demonstrations",
-                 {Problem{"/demonstrations", "too many demonstrations"}}};
-  for (std::size_t i = 0; i < demos.size(); ++i) {
-    const auto& d = demos[i];
-    if (d.points.rows() < 2) return Error::at(at(i, "points"), "a demonstration needs at least 2 samples");
-    if (d.points.cols() != dims) return Error::at(at(i, "points"), "every sample must give every dimension");
-    if (!d.points.allFinite()) return Error::at(at(i, "points"), "samples must be finite");
-    if (d.time.size() == 0) continue;
-    if (d.time.size() != d.points.rows()) return Error::at(at(i, "time"), "needs one stamp per sample");
-    if (!d.time.allFinite()) return Error::at(at(i, "time"), "stamps must be finite");
-    for (Eigen::Index k = 1; k < d.time.size(); ++k)
-      if (!(d.time[k] > d.time[k - 1]))
-        return Error::at(at(i, "time/" + std::to_string(k)), "time must increase strictly");
-  }
+  if (auto count = check_demonstration_count(demos.size()); !count) return count.error();
+  for (std::size_t i = 0; i < demos.size(); ++i)
+    if (auto p = recording_problem(demos[i], dims, "/demonstrations/" + std::to_string(i)))
+      return Error::at(std::move(p->where), std::move(p->message));
   return {};
 }
 

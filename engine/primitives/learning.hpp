@@ -10,6 +10,8 @@
 // so Sigma_w is positive definite even for one demonstration; the observation noise per dimension
 // is the mean squared regression residual, at least noise_floor.
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,8 +39,18 @@ struct LearnOptions {
 // Phases in [0, 1] of a demonstration's samples.
 Eigen::VectorXd demonstration_phases(const MovementRecording& demo);
 
-// Fails (invalid_input, naming the demonstration) on fewer than 2 samples, a size mismatch,
-// non-finite values or time that does not increase strictly.
+// What is wrong with one demonstration in `dims` dimensions, at `where` (its pointer) + "/points"
+// or "/time…": fewer than 2 samples, a size mismatch, non-finite values or time that does not
+// increase strictly; nothing when it can be learned from. The only check of a demonstration:
+// check_demonstrations and the readers of a learning request call it.
+std::optional<Problem> recording_problem(const MovementRecording& demo, int dims, const std::string& where);
+
+// More than limits::kMaxDemonstrations demonstrations is limit_exceeded at "/demonstrations": the
+// only check of that limit, which a reader calls before it reads the demonstrations.
+Expected<void> check_demonstration_count(std::size_t count);
+
+// Fails (invalid_input, naming the demonstration) on no dimension, no demonstration, the first
+// demonstration recording_problem finds wrong, or limit_exceeded on too many.
 Expected<void> check_demonstrations(const std::vector<MovementRecording>& demos, int dims);
 
 Expected<std::shared_ptr<const ProMP>> learn_promp(const std::vector<MovementRecording>& demos, int dims,

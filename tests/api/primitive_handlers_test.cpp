@@ -6,6 +6,7 @@
 
 #include "api/library_json.hpp"
 #include "api/primitive_handlers.hpp"
+#include "engine/primitives/limits.hpp"
 #include "engine/primitives/promp.hpp"
 #include "tests/primitives/fixtures.hpp"
 
@@ -176,6 +177,36 @@ TEST(LearnHandler, BadDemonstrationsNameTheirField) {
   j = demonstrations();
   j["demonstrations"][0]["points"] = {{0.0, 0.0}};
   EXPECT_TRUE(names(learn(j), "/demonstrations/0/points"));
+}
+
+// Every demonstration's problems as the answer lists them, each the engine's sentence
+// (primitives::recording_problem, check_demonstration_count) at the demonstration's pointer, one per
+// demonstration, in their order; more demonstrations than the limit are refused before any is read.
+TEST(LearnHandler, TheDemonstrationsProblemsAreListedInTheirOrder) {
+  const auto errors = [](const Response& r) {
+    EXPECT_EQ(r.status, 422) << r.body;
+    const json body = json::parse(r.body);
+    EXPECT_EQ(body["detail"], "invalid demonstrations");
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& e : body["errors"]) out.emplace_back(e["pointer"], e["message"]);
+    return out;
+  };
+  json j = demonstrations();
+  j["demonstrations"][0]["time"][5] = 0.1;
+  j["demonstrations"][1]["points"] = {{0.0, 0.0}};
+  j["demonstrations"][2]["points"] = json::array();
+  j["demonstrations"][3]["time"] = {0.0, 1.0};
+  using P = std::vector<std::pair<std::string, std::string>>;
+  EXPECT_EQ(errors(learn(j)), (P{{"/demonstrations/0/time/5", "time must increase strictly"},
+                                 {"/demonstrations/1/points", "a demonstration needs at least 2 samples"},
+                                 {"/demonstrations/2/points", "a demonstration needs at least 2 samples"},
+                                 {"/demonstrations/3/time", "must have 35 entries, has 2"}}));
+  j = demonstrations();
+  j["demonstrations"] = json::array();
+  for (int k = 0; k <= primitives::limits::kMaxDemonstrations; ++k) j["demonstrations"].push_back(7);
+  EXPECT_EQ(errors(learn(j)),
+            (P{{"/demonstrations", "more than " + std::to_string(primitives::limits::kMaxDemonstrations) +
+                                       " demonstrations (limit)"}}));
 }
 
 TEST(ConditionHandler, DmpInBetweenPhaseIsALocatedError) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/primitives/learning.hpp"
+#include "engine/primitives/limits.hpp"
 #include "tests/primitives/fixtures.hpp"
 
 namespace mpseq::primitives {
@@ -101,6 +102,58 @@ TEST(ProMPLearning, BadDemonstrationsNameTheirField) {
   EXPECT_FALSE(learn_promp({}, 1, options).has_value());
   options.basis.n = 0;
   EXPECT_FALSE(learn_promp({backwards}, 1, options).has_value());
+}
+
+// A demonstration has one check, recording_problem, at the place given: each defect named, a sound
+// demonstration none, and check_demonstrations refuses with the same problem at its index; the count
+// of demonstrations likewise has check_demonstration_count alone.
+TEST(ProMPLearning, EachDemonstrationIsCheckedInOnePlace) {
+  MovementRecording ok;
+  ok.points = Eigen::MatrixXd{{0.0, 1.0}, {1.0, 2.0}, {2.0, 3.0}};
+  ok.time = Eigen::Vector3d(0.0, 0.5, 2.0);
+  EXPECT_FALSE(recording_problem(ok, 2, "/d").has_value());
+  const auto expect = [](const MovementRecording& demo, const std::string& where,
+                         const std::string& message) {
+    const auto p = recording_problem(demo, 2, "/d");
+    ASSERT_TRUE(p.has_value()) << message;
+    EXPECT_EQ(p->where, where);
+    EXPECT_EQ(p->message, message);
+  };
+  MovementRecording bad = ok;
+  bad.points = Eigen::MatrixXd{{0.0, 1.0}};
+  bad.time.resize(0);
+  expect(bad, "/d/points", "a demonstration needs at least 2 samples");
+  bad = ok;
+  bad.points = Eigen::MatrixXd{{0.0}, {1.0}, {2.0}};
+  expect(bad, "/d/points", "every sample must give every dimension");
+  bad = ok;
+  bad.points(1, 1) = NAN;
+  expect(bad, "/d/points", "samples must be finite");
+  bad = ok;
+  bad.time = Eigen::Vector2d(0.0, 1.0);
+  expect(bad, "/d/time", "needs one stamp per sample");
+  bad = ok;
+  bad.time[0] = INFINITY;
+  expect(bad, "/d/time", "stamps must be finite");
+  bad = ok;
+  bad.time[2] = 0.5;
+  expect(bad, "/d/time/2", "time must increase strictly");
+  auto refused = check_demonstrations({ok, bad}, 2);
+  ASSERT_FALSE(refused);
+  ASSERT_EQ(refused.error().problems.size(), 1u);
+  EXPECT_EQ(refused.error().problems[0].where, "/demonstrations/1/time/2");
+  EXPECT_EQ(refused.error().problems[0].message, "time must increase strictly");
+
+  const auto limit = static_cast<std::size_t>(limits::kMaxDemonstrations);
+  EXPECT_TRUE(check_demonstration_count(limit));
+  const auto too_many = check_demonstration_count(limit + 1);
+  ASSERT_FALSE(too_many);
+  EXPECT_EQ(too_many.error().code, ErrorCode::limit_exceeded);
+  const auto all = check_demonstrations(std::vector<MovementRecording>(limit + 1, ok), 2);
+  ASSERT_FALSE(all);
+  EXPECT_EQ(all.error().code, ErrorCode::limit_exceeded);
+  EXPECT_EQ(all.error().message, too_many.error().message);
+  EXPECT_TRUE(check_demonstrations(std::vector<MovementRecording>(limit, ok), 2));
 }
 
 }  // namespace
