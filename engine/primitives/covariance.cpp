@@ -25,6 +25,11 @@ std::optional<std::string> covariance_problem(const Eigen::MatrixXd& cov) {
   for (Eigen::Index i = 0; i < cov.rows(); ++i)
     if (cov(i, i) < -kPsdTolerance * scale)
       return "negative variance on the diagonal at " + std::to_string(i);
+  // A Cholesky factorisation that succeeds proves the matrix positive definite up to its rounding
+  // (an eigenvalue of at least about -n * 1e-16 of the scale, far inside the tolerance), so the
+  // pivoted LDLT below would accept it too. Eigen's LLT is blocked and about twice as fast at
+  // 2000 x 2000; it fails on the semi-definite and indefinite matrices, which the LDLT decides.
+  if (Eigen::LLT<Eigen::MatrixXd>(cov).info() == Eigen::Success) return std::nullopt;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(cov);
   if (ldlt.info() != Eigen::Success) return "factorisation failed";
   const Eigen::VectorXd d = ldlt.vectorD();

@@ -16,7 +16,8 @@ inline constexpr double kSymmetryTolerance = 1e-9;
 inline constexpr double kPsdTolerance = 1e-9;
 
 // Empty when `cov` is finite, square, symmetric and positive semi-definite (checked by a pivoted
-// LDLT factorisation, not by looking at the diagonal); otherwise what is wrong with it.
+// LDLT factorisation, not by looking at the diagonal, after a Cholesky factorisation that settles
+// the positive definite ones faster); otherwise what is wrong with it.
 std::optional<std::string> covariance_problem(const Eigen::MatrixXd& cov);
 
 // Makes `cov` exactly symmetric from its lower triangle and removes negative variance left by
