@@ -267,18 +267,119 @@ valijson::adapters::DerefProxy<CountingMember> CountingObjectIterator::operator-
   return valijson::adapters::DerefProxy<CountingMember>(**this);
 }
 
+// ---- Matrices of numbers, set aside while the rest is checked.
+//
+// A 2000 x 2000 covariance is 4 M numbers, and valijson copies its context path for every item it
+// visits: 0.4 s of such a library's upload. The schemas give every covariance common.json's
+// "matrix", which asks for nothing but an array of arrays of numbers, and nothing else in them
+// looks into it; so a covariance of that shape is valid wherever it stands. It is moved out (an
+// empty array, as valid, in its place) while valijson checks the rest without collecting, and put
+// back before anything else reads the document. A covariance of another shape stays for valijson
+// to refuse, and a refused body is located on the whole document, so every answer is the one the
+// whole check gives. tests/api/schema_validation_test.cpp pins the schema text this relies on.
+struct MatrixPlace {
+  std::string_view schema_file;
+  std::vector<std::string_view> path;  // members from the root; "*": each member of an object
+};
+
+const std::vector<MatrixPlace>& matrix_places() {
+  static const std::vector<MatrixPlace> places = {
+      {"library.json", {"primitives", "*", "cov"}},
+      {"sequence_request.json", {"library", "primitives", "*", "cov"}},
+  };
+  return places;
+}
+
+bool is_number_matrix(const nlohmann::json& j) {
+  if (!j.is_array()) return false;
+  for (const auto& row : j) {
+    if (!row.is_array()) return false;
+    for (const auto& v : row)
+      if (!v.is_number()) return false;
+  }
+  return true;
+}
+
+void find_matrices(nlohmann::json& at, const std::vector<std::string_view>& path, std::size_t depth,
+                   std::vector<nlohmann::json*>& out) {
+  if (depth == path.size()) {
+    if (is_number_matrix(at)) out.push_back(&at);
+    return;
+  }
+  if (!at.is_object()) return;
+  if (path[depth] == "*") {
+    for (auto& member : at.items()) find_matrices(member.value(), path, depth + 1, out);
+    return;
+  }
+  if (const auto it = at.find(path[depth]); it != at.end()) find_matrices(*it, path, depth + 1, out);
+}
+
+class MatricesSetAside {
+ public:
+  MatricesSetAside(std::string_view schema_file, nlohmann::json& document) {
+    std::vector<nlohmann::json*> found;
+    for (const auto& place : matrix_places())
+      if (place.schema_file == schema_file) find_matrices(document, place.path, 0, found);
+    held_.reserve(found.size());
+    for (nlohmann::json* matrix : found) {
+      held_.emplace_back(matrix, std::move(*matrix));
+      *matrix = nlohmann::json::array();
+    }
+  }
+  ~MatricesSetAside() {
+    for (auto& [place, matrix] : held_) *place = std::move(matrix);
+  }
+  MatricesSetAside(const MatricesSetAside&) = delete;
+  MatricesSetAside& operator=(const MatricesSetAside&) = delete;
+
+ private:
+  std::vector<std::pair<nlohmann::json*, nlohmann::json>> held_;
+};
+
+// The check without collecting: valijson stops at the first failure.
+Expected<bool> passes(const valijson::Schema& schema, const nlohmann::json& document) {
+  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  try {
+    valijson::adapters::NlohmannJsonAdapter adapter(document);
+    return validator.validate(schema, adapter, nullptr);
+  } catch (const std::exception&) {
+    return Error{ErrorCode::internal, "schema validation failed unexpectedly", {}};
+  }
+}
+
+// The problems of a refused document, within bounds.
+Error located_problems(const valijson::Schema& schema, std::string_view schema_file,
+                       const nlohmann::json& document);
+
 }  // namespace
+
+Expected<void> validate_against_schema(std::string_view schema_file, nlohmann::json& document) {
+  auto schema = schema_for(schema_file);
+  if (!schema) return schema.take_error();
+  Expected<bool> valid = false;
+  {
+    MatricesSetAside aside(schema_file, document);
+    valid = passes(**schema, document);
+  }
+  if (!valid) return valid.take_error();
+  if (*valid) return {};
+  return located_problems(**schema, schema_file, document);
+}
 
 Expected<void> validate_against_schema(std::string_view schema_file, const nlohmann::json& document) {
   auto schema = schema_for(schema_file);
   if (!schema) return schema.take_error();
+  auto valid = passes(**schema, document);
+  if (!valid) return valid.take_error();
+  if (*valid) return {};
+  return located_problems(**schema, schema_file, document);
+}
+
+namespace {
+
+Error located_problems(const valijson::Schema& schema, std::string_view schema_file,
+                       const nlohmann::json& document) {
   valijson::Validator validator(valijson::Validator::kStrongTypes);
-  try {
-    valijson::adapters::NlohmannJsonAdapter adapter(document);
-    if (validator.validate(**schema, adapter, nullptr)) return {};
-  } catch (const std::exception&) {
-    return Error{ErrorCode::internal, "schema validation failed unexpectedly", {}};
-  }
   // Refused: where? (In bounded time: CountingAdapter.) valijson reports a failing oneOf/allOf
   // parent after its children; keep the most specific message per place, and at most a bounded
   // number, so a huge wrong body gives a readable answer.
@@ -290,7 +391,7 @@ Expected<void> validate_against_schema(std::string_view schema_file, const nlohm
       explicit Counting(LocateBudget& b) { locate_budget = &b; }
       ~Counting() { locate_budget = nullptr; }
     } counting(budget);
-    validator.validate(**schema, CountingAdapter(&document), &results);
+    validator.validate(schema, CountingAdapter(&document), &results);
   } catch (const LocatedEnough&) {
     // the first problems are found (or the steps are spent): they are the answer
   } catch (const std::exception&) {
@@ -311,6 +412,8 @@ Expected<void> validate_against_schema(std::string_view schema_file, const nlohm
       ": " + (problems.front().where.empty() ? "" : problems.front().where + ": ") + problems.front().message;
   return Error{ErrorCode::invalid_input, std::move(summary), std::move(problems)};
 }
+
+}  // namespace
 
 Expected<void> check_embedded_schemas() {
   for (const auto& s : embedded_schemas()) {

@@ -15,6 +15,11 @@ namespace mpseq::api {
 // An unknown schema name is an internal error (a programming mistake, not the client's).
 Expected<void> validate_against_schema(std::string_view schema_file, const nlohmann::json& document);
 
+// The same answer, faster for a document with large covariances: those that are arrays of arrays
+// of numbers (all the schemas ask of them) are moved out while the rest is checked, and back
+// before it returns, so `document` is as it was.
+Expected<void> validate_against_schema(std::string_view schema_file, nlohmann::json& document);
+
 // Parses all embedded schemas once (cross-file $refs resolved); false with a message on a broken
 // schema, so the server can refuse to start rather than accept everything.
 Expected<void> check_embedded_schemas();

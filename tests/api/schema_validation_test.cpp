@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "api/schema_registry.hpp"
 #include "api/schema_validation.hpp"
 
 namespace mpseq::api {
@@ -121,6 +124,102 @@ TEST(SchemaValidation, AValidBodyIsValid) {
   EXPECT_TRUE(validate_against_schema("grammar.json", valid_rules(1000)));
   EXPECT_TRUE(
       validate_against_schema("grammar.json", json::parse(R"({"rules": [{"lhs": "S", "rhs": ["a"]}]})")));
+}
+
+json schema(std::string_view file) {
+  return json::parse(*embedded_schema(file));
+}
+
+// The keys of an object, to compare with the ones a schema node may have.
+std::set<std::string> keys(const json& object) {
+  std::set<std::string> out;
+  for (const auto& member : object.items()) out.insert(member.key());
+  return out;
+}
+
+// validate_against_schema on a mutable document sets aside the covariances that are arrays of
+// arrays of numbers, on the grounds that the schemas ask nothing else of them and nothing else
+// looks into them: these schema texts. Whoever changes them changes api/schema_validation.cpp's
+// matrix places with them.
+TEST(SchemaValidation, TheSchemasAskNothingOfACovarianceButArraysOfArraysOfNumbers) {
+  EXPECT_EQ(schema("common.json")["definitions"]["matrix"],
+            json::parse(R"({"type": "array", "items": {"type": "array", "items": {"type": "number"}}})"));
+  const json primitive = schema("primitive.json");
+  EXPECT_EQ(primitive["properties"]["cov"], json::parse(R"({"$ref": "common.json#/definitions/matrix"})"));
+  const std::set<std::string> plain = {"$schema", "title", "description", "type", "required", "properties"};
+  EXPECT_EQ(keys(primitive), plain) << "no allOf, oneOf, if, dependencies, ... over the whole primitive";
+  const json library = schema("library.json");
+  EXPECT_EQ(keys(library), plain);
+  EXPECT_EQ(keys(library["properties"]["primitives"]),
+            (std::set<std::string>{"type", "maxProperties", "additionalProperties"}));
+  EXPECT_EQ(library["properties"]["primitives"]["additionalProperties"],
+            json::parse(R"({"$ref": "primitive.json"})"));
+  const json inline_library = schema("sequence_request.json")["properties"]["library"];
+  EXPECT_EQ(keys(inline_library), (std::set<std::string>{"oneOf"}));
+  ASSERT_EQ(inline_library["oneOf"].size(), 2u);
+  EXPECT_EQ(inline_library["oneOf"][0]["type"], "string");
+  EXPECT_EQ(inline_library["oneOf"][1], json::parse(R"({"$ref": "library.json"})"));
+}
+
+json library_with(json cov) {
+  json identity = json::array({json::array({1.0, 0.0}), json::array({0.0, 1.0})});
+  return {{"name", "l"},
+          {"dims", {"x"}},
+          {"primitives",
+           {{"a", {{"type", "promp"}, {"basis", {{"n", 2}}}, {"mean", {0, 0}}, {"cov", std::move(cov)}}},
+            {"b", {{"type", "promp"}, {"basis", {{"n", 2}}}, {"mean", {0, 0}}, {"cov", identity}}}}}};
+}
+
+std::vector<std::pair<std::string, std::string>> answer(const Expected<void>& result) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!result) {
+    out.emplace_back("", result.error().message);
+    for (const auto& p : result.error().problems) out.emplace_back(p.where, p.message);
+  }
+  return out;
+}
+
+// The answer with covariances set aside is the whole check's, valid or not, and the document is
+// given back as it was.
+TEST(SchemaValidation, SettingCovariancesAsideGivesTheWholeChecksAnswer) {
+  json big = json::array();
+  for (int r = 0; r < 300; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 300; ++c) row.push_back(r == c ? 1.0 : 0.0);
+    big.push_back(std::move(row));
+  }
+  std::vector<json> documents = {
+      library_with(big),
+      library_with(json::parse(R"([[1, 0], [0, "1"]])")),
+      library_with(json::parse(R"([[1, 0], 2])")),
+      library_with(json::parse(R"(7)")),
+      library_with(json::parse(R"([[[1]], [0, 1]])")),
+      library_with(json::parse(R"([[1, null], [0, 1]])")),
+      library_with(json::parse(R"([])")),
+  };
+  json wrong_name = library_with(big);
+  wrong_name["name"] = 3;
+  documents.push_back(wrong_name);
+  json primitives_array = library_with(big);
+  primitives_array["primitives"] = json::array({primitives_array["primitives"]["a"]});
+  documents.push_back(primitives_array);
+  std::vector<std::pair<std::string, json>> cases;
+  for (const auto& d : documents) {
+    cases.emplace_back("library.json", d);
+    cases.emplace_back("sequence_request.json",
+                       json{{"grammar", "g"}, {"library", d}, {"targets", json::object()}});
+  }
+  std::size_t valid = 0, refused = 0;
+  for (auto& [file, document] : cases) {
+    const json before = document;
+    const auto whole = validate_against_schema(file, std::as_const(document));
+    const auto aside = validate_against_schema(file, document);
+    EXPECT_EQ(answer(aside), answer(whole)) << file << ": " << before.dump().substr(0, 300);
+    EXPECT_EQ(document, before) << "the document is given back as it was";
+    (whole ? valid : refused) += 1;
+  }
+  EXPECT_GE(valid, 2u);
+  EXPECT_GE(refused, 8u);
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ namespace {
 Eigen::MatrixXd with_eigenvalues(const Eigen::VectorXd& eigenvalues, unsigned seed) {
   std::srand(seed);
   const Eigen::Index n = eigenvalues.size();
-  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(Eigen::MatrixXd::Random(n, n)).householderQ();
+  const Eigen::MatrixXd q =
+      Eigen::HouseholderQR<Eigen::MatrixXd>(Eigen::MatrixXd::Random(n, n)).householderQ();
   Eigen::MatrixXd m = q * eigenvalues.asDiagonal() * q.transpose();
   m.triangularView<Eigen::StrictlyUpper>() = m.transpose();
   return m;
