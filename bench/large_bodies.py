@@ -235,7 +235,7 @@ def main():
         print("large_bodies: %d cores, %s; %s" % (os.cpu_count(), os.uname().release,
               ", ".join("%s on port %d (pid %d)" % (s.binary, s.port, s.process.pid) for s in servers)))
         print("| shape | bytes | POST | " + " | ".join(
-            "%s: best of %d (load)" % (os.path.basename(b) if len(binaries) == 1 else "bin %d" % i, args.runs)
+            "%s: best of %d, first (load)" % (os.path.basename(b) if len(binaries) == 1 else "bin %d" % i, args.runs)
             for i, b in enumerate(binaries)) + " |")
         print("|---|---|---|" + "---|" * len(binaries))
         failed = False
@@ -260,7 +260,7 @@ def main():
                 # A repeated valid upload answers 200 (already stored) after the first 201.
                 ok = all(c == status or (status == 201 and c == 200) for c in got)
                 failed = failed or not ok
-                cells.append("%.2f s (%.1f)%s" % (min(times[i]), min(loads[i]),
+                cells.append("%.2f s, first %.2f s (%.1f)%s" % (min(times[i]), times[i][0], min(loads[i]),
                                                  "" if ok else " status %s, expected %d" % (got, status)))
             print("| %s (`%s`) | %.1f M | %s %d | %s |" % (what, name, len(body) / 1e6, path, status,
                                                         " | ".join(cells)), flush=True)
