@@ -127,6 +127,14 @@ def library_many(n, weights):
     return '{"name":"many","dims":["x","y"],"primitives":{' + primitives + "}}"
 
 
+def sequence_inline_covariance():
+    """POST /v1/sequences with the grammar and library inline, the library the covariance above."""
+    library = library_covariance(2000)
+    transition = ",".join('"d%d":0.0' % i for i in range(10))
+    return ('{"grammar":{"rules":[{"lhs":"START","rhs":["m"],"p":1}],"terminals":{"m":{"primitive":"m"}}},'
+            '"library":%s,"transition":{%s},"mode":"sample","seed":1,"wait":true}' % (library, transition))
+
+
 # name, path, content type, expected status, what it is, the body's builder.
 SHAPES = [
     ("empty-rules", "/v1/grammars", JSON, 422, '{"rules": [{}, {}, ...]}, 2.8 M empty rules',
@@ -149,6 +157,8 @@ SHAPES = [
      lambda: library_covariance(2000)),
     ("many-promps", "/v1/libraries", JSON, 201, "1 000 ProMPs, 40 x 40 covariances",
      lambda: library_many(1000, 40)),
+    ("sequence-covariance", "/v1/sequences", JSON, 201, "a sequence, that library inline",
+     sequence_inline_covariance),
 ]
 
 
