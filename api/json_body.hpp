@@ -9,6 +9,10 @@
 
 namespace mpseq::api {
 
+// A request body as parse_json_body reads it: the value the transports hand to the api's readers,
+// named here so that they need not name the JSON library.
+using JsonBody = nlohmann::json;
+
 // Parses JSON with a nesting limit (so a deeply nested body cannot exhaust the stack) and reports
 // the byte offset of a syntax error. NaN/Infinity are not JSON and are refused by the parser. The
 // time is linear in the body's size, whatever its shape (bench/json_reader_bench.cpp).

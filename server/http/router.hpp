@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
+#include "api/json_body.hpp"
 #include "server/http/http_message.hpp"
 
 namespace mpseq::server {
@@ -41,7 +40,7 @@ struct RouteMatch {
   // For a route with a schema: the body as parsed and validated, so that its handler need not
   // parse it again (a 929 KB inline sequence request would otherwise be parsed three times). The
   // handler, its only user, may take it.
-  std::shared_ptr<nlohmann::json> body;
+  std::shared_ptr<api::JsonBody> body;
 };
 
 class Router {

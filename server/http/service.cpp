@@ -3,8 +3,6 @@
 #include <future>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
 #include "api/health_json.hpp"
 #include "api/job_json.hpp"
 #include "api/json_body.hpp"
@@ -28,7 +26,7 @@ namespace mpseq::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using nlohmann::json;
+using api::JsonBody;
 
 const std::vector<std::string> kJson = {"application/json"};
 
@@ -48,11 +46,11 @@ bool is_write(const std::string& method) {
 
 // The body dispatch parsed and validated against the route's schema, taken, not copied. Without it
 // (a caller that skipped dispatch) it is parsed here, with the same limits and problems.
-Expected<std::shared_ptr<json>> parsed_body(const HttpRequest& req, const RouteMatch& m) {
+Expected<std::shared_ptr<JsonBody>> parsed_body(const HttpRequest& req, const RouteMatch& m) {
   if (m.body) return m.body;
   auto parsed = api::parse_json_body(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
   if (!parsed) return parsed.take_error();
-  return std::make_shared<json>(std::move(*parsed));
+  return std::make_shared<JsonBody>(std::move(*parsed));
 }
 
 // A GET route; `public_read`: answered without a token and before the service is ready.
@@ -85,7 +83,7 @@ Service::Service(const ServerConfig& config, Metrics& metrics, EvaluationPool& p
                        ? std::make_unique<primitives::AdaptationCache>(config.adaptation_cache_mb << 20)
                        : nullptr),
       jobs_(pool, jobs, metrics,
-            [this](Job::Kind kind, std::shared_ptr<const json> request, const std::string& request_id) {
+            [this](Job::Kind kind, std::shared_ptr<const JsonBody> request, const std::string& request_id) {
               return job_work(kind, std::move(request), request_id);
             },
             {text_cache_.get(), adaptations_.get()}) {
@@ -375,7 +373,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   auto body = std::move(*parsed);
   const bool wait = api::sequence_waits(*body);
   api::prepare_sequence_body(*body, config_.deadline_ms);
-  std::shared_ptr<const json> request = std::move(body);
+  std::shared_ptr<const JsonBody> request = std::move(body);
   if (!wait) return accepted(jobs_.submit(Job::Kind::sequence, request, rid), "/v1/sequences/", rid);
 
   const auto id = random_hex(16);
@@ -392,7 +390,7 @@ HttpResponse Service::post_sequence(const HttpRequest& req, const RouteMatch& m,
   return response;
 }
 
-Expected<JobLifecycle::Work> Service::job_work(Job::Kind kind, std::shared_ptr<const json> request,
+Expected<JobLifecycle::Work> Service::job_work(Job::Kind kind, std::shared_ptr<const JsonBody> request,
                                                const std::string& rid) const {
   if (kind == Job::Kind::sequence)
     return JobLifecycle::Work([request, rid](const api::Context& context) {
@@ -542,7 +540,7 @@ HttpResponse Service::dispatch(const HttpRequest& req, const std::string& rid, s
     }
     if (auto valid = api::validate_against_schema(route.schema, *body); !valid)
       return api::problem(valid.error(), rid);
-    match->body = std::make_shared<json>(std::move(*body));
+    match->body = std::make_shared<JsonBody>(std::move(*body));
   }
   return route.handler(req, *match);
 }

@@ -9,9 +9,8 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "api/array_text_cache.hpp"
+#include "api/json_body.hpp"
 #include "api/resource_store.hpp"
 #include "engine/primitives/adaptation_cache.hpp"
 #include "server/config.hpp"
@@ -96,7 +95,7 @@ class Service {
   // A short move is answered on the connection thread, a longer one on the pool (as evaluate).
   HttpResponse post_move(const HttpRequest& request, const RouteMatch& match, const std::string& request_id);
   // What an asynchronous job of `kind` computes from its request (the lifecycle's Reader).
-  Expected<JobLifecycle::Work> job_work(Job::Kind kind, std::shared_ptr<const nlohmann::json> request,
+  Expected<JobLifecycle::Work> job_work(Job::Kind kind, std::shared_ptr<const api::JsonBody> request,
                                         const std::string& request_id) const;
   HttpResponse post_induction(const HttpRequest& request, const RouteMatch& match,
                               const std::string& request_id);

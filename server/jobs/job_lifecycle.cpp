@@ -52,7 +52,7 @@ std::string JobLifecycle::result_key(Job::Kind kind, const std::string& id) {
 }
 
 Expected<JobLifecycle::Submitted> JobLifecycle::submit(Job::Kind kind,
-                                                       std::shared_ptr<const nlohmann::json> request,
+                                                       std::shared_ptr<const api::JsonBody> request,
                                                        const std::string& request_id) {
   Submitted submitted{random_hex(16), "queued", {api_kind(kind), 0, std::nullopt}};
   if (runner_) {
@@ -79,7 +79,7 @@ std::shared_ptr<Job> JobLifecycle::start_claimed(const ClaimedJob& claimed) {
   job->cancel = claimed.cancel;
   const std::string request_id = "job-" + claimed.id;
   auto request = api::parse_json_body(claimed.request);
-  auto work = request ? reader_(kind, std::make_shared<const nlohmann::json>(std::move(*request)), request_id)
+  auto work = request ? reader_(kind, std::make_shared<const api::JsonBody>(std::move(*request)), request_id)
                       : Expected<Work>(request.take_error());
   if (!work) {
     // What was valid when queued is not any more (a library deleted meanwhile): the job fails.

@@ -10,10 +10,9 @@
 #include <memory>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "api/handler.hpp"
 #include "api/job_json.hpp"
+#include "api/json_body.hpp"
 #include "api/resource_store.hpp"
 #include "engine/core/expected.hpp"
 #include "server/jobs/evaluation_pool.hpp"
@@ -36,7 +35,7 @@ class JobLifecycle {
   using Work = std::function<api::Response(const api::Context&)>;
   // The work for a job's request; an error when the request does not read (or no longer reads, for
   // a job claimed from the shared queue: a library deleted meanwhile).
-  using Reader = std::function<Expected<Work>(Job::Kind, std::shared_ptr<const nlohmann::json> request,
+  using Reader = std::function<Expected<Work>(Job::Kind, std::shared_ptr<const api::JsonBody> request,
                                               const std::string& request_id)>;
   // Caches the work may use; either may be null.
   struct Caches {
@@ -59,7 +58,7 @@ class JobLifecycle {
   };
   // Queues the job. Errors: the request does not read; the pool's queue is full (`unavailable`);
   // the shared queue cannot take it.
-  Expected<Submitted> submit(Job::Kind kind, std::shared_ptr<const nlohmann::json> request,
+  Expected<Submitted> submit(Job::Kind kind, std::shared_ptr<const api::JsonBody> request,
                              const std::string& request_id);
   // Runs a job the runner claimed; nullptr when the pool is full (the job goes back to the queue).
   std::shared_ptr<Job> start_claimed(const ClaimedJob& claimed);
