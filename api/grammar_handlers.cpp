@@ -106,10 +106,7 @@ Response handle_validate(std::string_view grammar_document, const primitives::Li
     problems.insert(problems.end(), incompatible.begin(), incompatible.end());
   }
   if (!problems.empty()) {
-    std::string detail = problems.size() == 1
-                             ? "the grammar has a problem: " + problems.front().message
-                             : "the grammar has " + std::to_string(problems.size()) + " problems";
-    return unprocessable(detail, problems, nullptr);
+    return unprocessable(grammar::problems_summary(problems), problems, nullptr);
   }
   const grammar::GrammarSpec& valid = built->spec();
   json out = {{"valid", true},

@@ -7,9 +7,7 @@ namespace mpseq::grammar {
 
 Expected<Grammar> Grammar::build(GrammarSpec spec) {
   if (auto problems = blocking_problems(spec); !problems.empty()) {
-    std::string message = problems.size() == 1
-                              ? "the grammar has a problem: " + problems.front().message
-                              : "the grammar has " + std::to_string(problems.size()) + " problems";
+    std::string message = problems_summary(problems);
     return Error::invalid(std::move(message), std::move(problems));
   }
 

@@ -334,6 +334,11 @@ std::vector<Problem> validate(const GrammarSpec& spec) {
   return out;
 }
 
+std::string problems_summary(const std::vector<Problem>& problems) {
+  return problems.size() == 1 ? "the grammar has a problem: " + problems.front().message
+                              : "the grammar has " + std::to_string(problems.size()) + " problems";
+}
+
 std::vector<Problem> blocking_problems(const GrammarSpec& spec) {
   std::vector<Problem> out;
   for (auto& f : find_problems(spec))

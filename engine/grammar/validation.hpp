@@ -2,6 +2,7 @@
 // Validation of a grammar spec (docs/api.md § Grammars): every problem in one pass, each at the place
 // the spec came from (line:column for text, a JSON pointer for JSON), in words a person understands.
 // The library check is separate: evaluation::check_compatibility(grammar, library).
+#include <string>
 #include <vector>
 
 #include "engine/core/error.hpp"
@@ -31,6 +32,10 @@ std::vector<Problem> validate(const GrammarSpec& spec);
 
 // Only the blocking ones.
 std::vector<Problem> blocking_problems(const GrammarSpec& spec);
+
+// The sentence that sums up a grammar's problems: "the grammar has a problem: <its message>", or
+// "the grammar has N problems". Grammar::build's refusal and the validate operation say it alike.
+std::string problems_summary(const std::vector<Problem>& problems);
 
 // The start symbols a spec means: its explicit list, or else START when START has rules, or else the
 // first rule's left-hand side (empty when there are no rules).

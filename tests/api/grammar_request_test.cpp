@@ -1,7 +1,7 @@
 // The parse and sample bodies the handlers refuse: status, detail and every problem with its JSON
 // pointer, byte for byte. The ranges are the engine's (derivation::check_sample, grammar::
 // check_sequence_length); the handlers only read the members' shapes, so these answers also show that
-// the engine's problems reach the client unchanged.
+// the engine's problems reach the client unchanged. And the validate operation's summary, the engine's.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -111,6 +111,26 @@ TEST(GrammarRequest, ParseElementsOfTheWrongShapeOrName) {
       refusal(422, "2 symbols of the sequence are not terminals of the grammar",
               json::array({at("/sequence/1", "'S' is a nonterminal; a sequence consists of terminals"),
                            at("/sequence/2", "'b' is not a terminal of grammar 'tiny'")})));
+}
+
+// The validate operation sums up a grammar's problems in grammar::problems_summary's sentence, the
+// one Grammar::build refuses with: the first problem's message when there is one, else the count.
+TEST(GrammarRequest, ValidateSumsUpTheProblemsAsTheEngineDoes) {
+  const std::string one = "S -> S (1.0)\n";
+  const Response r = handle_validate(one, nullptr);
+  ASSERT_EQ(r.status, 422) << r.body;
+  const json body = json::parse(r.body);
+  ASSERT_EQ(body["errors"].size(), 1u);
+  EXPECT_EQ(body["detail"], "the grammar has a problem: " + body["errors"][0]["message"].get<std::string>());
+  auto spec = read_grammar_spec(one);
+  ASSERT_TRUE(spec);
+  auto built = grammar::Grammar::build(std::move(*spec));
+  ASSERT_FALSE(built);
+  EXPECT_EQ(built.error().message, body["detail"]);
+
+  const json two = json::parse(handle_validate("S -> a (0.5) | b (-0.5)\nT -> a (1.0)\n", nullptr).body);
+  ASSERT_GE(two["errors"].size(), 2u);
+  EXPECT_EQ(two["detail"], "the grammar has " + std::to_string(two["errors"].size()) + " problems");
 }
 
 }  // namespace
