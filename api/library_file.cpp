@@ -65,7 +65,7 @@ std::string library_file_text(const primitives::Library& library) {
 Expected<std::optional<std::string>> library_file_difference(std::string_view text,
                                                              const primitives::Library& library) {
   const json file = json::parse(text, nullptr, false);
-  if (file.is_discarded()) return Error{ErrorCode::malformed, "is not JSON"};
+  if (file.is_discarded()) return Error{ErrorCode::malformed, "is not JSON", {}};
   std::string diff;
   if (same(file, library_to_json(library), "", diff)) return std::optional<std::string>();
   return std::optional<std::string>(diff);

@@ -69,7 +69,7 @@ Expected<SequenceFiles> read_sequence_files(const SequenceArgs& args) {
     files.body["library"] = args.library;
   }
   put_answer_flags(args, files.body);
-  return std::move(files);
+  return files;
 }
 
 api::Response answer_sequence_files(const nlohmann::json& body, const api::Catalog& catalog) {

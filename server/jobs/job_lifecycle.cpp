@@ -65,7 +65,7 @@ Expected<JobLifecycle::Submitted> JobLifecycle::submit(Job::Kind kind,
   if (!work) return work.take_error();
   auto job = registry_.create(submitted.id, kind);
   if (!run(job, std::move(*work), request_id))
-    return Error{ErrorCode::unavailable, "the evaluation queue is full; retry shortly"};
+    return Error{ErrorCode::unavailable, "the evaluation queue is full; retry shortly", {}};
   // An idle thread may already run the job by the time its answer is written: the answer says so.
   auto now = now_of(*job);
   submitted.status = std::move(now.status);

@@ -5,7 +5,7 @@ namespace mpseq::testing {
 Expected<void> MemoryJobQueue::enqueue(const std::string& id, const std::string& kind,
                                        const std::string& request) {
   std::lock_guard lock(mutex_);
-  if (rows_.count(id)) return Error{ErrorCode::internal, "job '" + id + "' exists"};
+  if (rows_.count(id)) return Error{ErrorCode::internal, "job '" + id + "' exists", {}};
   Row row;
   row.order = created_++;
   row.kind = kind;
