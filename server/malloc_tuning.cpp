@@ -34,7 +34,7 @@ std::string serve_tunables(const char* tunables, unsigned cores) {
   std::string value = tunables ? tunables : "";
   const std::string ours[] = {
       "glibc.malloc.tcache_count=" + std::to_string(kTcacheCount),
-      "glibc.malloc.arena_max=" + std::to_string(std::max(kArenasPerCore * cores, kMinArenas)),
+      "glibc.malloc.arena_max=" + std::to_string(std::max<unsigned>(cores, kMinArenas)),
       "glibc.malloc.hugetlb=1"};
   for (const auto& tunable : ours) {
     const std::string_view name = std::string_view(tunable).substr(0, tunable.find('='));

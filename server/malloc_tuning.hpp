@@ -8,13 +8,14 @@
 //   temporaries, and the connection threads free what the pool threads allocated, so under load
 //   the arenas' locks and their consolidation are a tenth of a move's server time. 200 per size cut
 //   a move's server CPU by 5-25 % at 32 connections (bench/RESULTS.md), for half a MiB more memory.
-// - arena_max = twice the core count (at least 2): by default glibc gives up to 8 arenas per core
-//   to the 64 connection threads, each keeps what its largest request left free, and the next large
+// - arena_max = the core count (at least 2): by default glibc gives up to 8 arenas per core to
+//   the 64 connection threads, each keeps what its largest request left free, and the next large
 //   request lands on another arena and faults its memory in afresh (a page fault is dear on a VM:
-//   a third of an 8 MiB body's time). With 2 per core a large request mostly reuses the memory an
-//   earlier one freed, and what the process keeps after large requests is bounded by a few arenas'
-//   peak (2.5 GB -> 1.1 GB after bench/large_bodies.py). One per core keeps less (0.7 GB) but costs
-//   the tic-tac-toe move 8 % more CPU at 32 connections in the arenas' locks; two per core, 4 %.
+//   a third of an 8 MiB body's time). With as many arenas as cores a large request reuses the
+//   memory an earlier one freed, and what the process keeps after large requests is bounded by
+//   the arenas' peak, not 8 x cores of them (2.8 GB -> 0.7 GB after bench/large_bodies.py).
+//   The price is the arenas' locks: a tic-tac-toe move at 32 connections costs 8 % more CPU. Two
+//   per core halve that but leave the first large bodies over a second (bench/RESULTS.md).
 // - hugetlb 1: the arenas' memory is advised for transparent huge pages (where the kernel leaves
 //   them to madvise), one fault per 2 MiB instead of per 4 KiB.
 #include <string>
@@ -22,8 +23,7 @@
 namespace mpseq::server {
 
 inline constexpr int kTcacheCount = 200;
-inline constexpr unsigned kArenasPerCore = 2;
-inline constexpr unsigned kMinArenas = 2;
+inline constexpr int kMinArenas = 2;
 
 // Before anything else in main: returns only when no re-execution is needed or it failed (the
 // server then runs with glibc's defaults). MPSEQ_MALLOC_TUNING=off turns it off; set it when

@@ -685,7 +685,7 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
 // kernel leaves transparent huge pages to madvise, the tuned server's heap is advised for them.
 TEST(ServeMallocTest, ServeTunesGlibcsMallocUnlessTheOperatorChose) {
   const std::string arenas =
-      "glibc.malloc.arena_max=" + std::to_string(std::max(2u, 2 * std::thread::hardware_concurrency()));
+      "glibc.malloc.arena_max=" + std::to_string(std::max(2u, std::thread::hardware_concurrency()));
   const std::string ours = "glibc.malloc.tcache_count=200:" + arenas + ":glibc.malloc.hugetlb=1";
   const std::string all_theirs =
       "glibc.malloc.tcache_count=9:glibc.malloc.arena_max=1:glibc.malloc.hugetlb=0";
