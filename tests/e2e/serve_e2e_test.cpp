@@ -680,6 +680,13 @@ TEST(ServeTextCacheTest, ARepeatedMovesTrajectoriesComeFromTheCacheUnchanged) {
   }
 }
 
+// The sanitizers bring their own allocator, which glibc's tunables do not reach.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kGlibcMalloc = false;
+#else
+constexpr bool kGlibcMalloc = true;
+#endif
+
 // `serve` re-executes itself once with glibc's malloc tuned (server/malloc_tuning.hpp), keeps each
 // tunable the operator set, and can be told not to; the configuration line says which. Where the
 // kernel leaves transparent huge pages to madvise, the tuned server's heap is advised for them.
@@ -717,7 +724,7 @@ TEST(ServeMallocTest, ServeTunesGlibcsMallocUnlessTheOperatorChose) {
     const std::string environ = read_text_file(proc + "/environ");
     EXPECT_EQ(environ.find(std::string("MPSEQ_MALLOC_TUNED=1") + '\0') != std::string::npos, re_executed)
         << "re-executed only when the operator left a tunable unset and did not switch it off";
-    if (thp_by_madvise) {
+    if (thp_by_madvise && kGlibcMalloc) {
       const bool advised = read_text_file(proc + "/smaps").find(" hg") != std::string::npos;
       EXPECT_EQ(advised, malloc.find("hugetlb=1") != std::string::npos) << "huge pages advised by glibc";
     }
