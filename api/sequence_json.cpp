@@ -67,6 +67,21 @@ class Reader {
     return true;
   }
 
+  // A count whose least value is the engine's to check (evaluation::check_options): only its type
+  // and the API's own ceiling are read here.
+  bool count(const json& j, const std::string& where, std::uint64_t max, std::uint64_t& out) {
+    if (j.is_number_unsigned()) {
+      out = j.get<std::uint64_t>();
+    } else if (j.is_number_integer()) {
+      if (j.get<std::int64_t>() < 0) return fail(where, "must not be negative");
+      out = static_cast<std::uint64_t>(j.get<std::int64_t>());
+    } else {
+      return fail(where, "must be an integer");
+    }
+    if (out > max) return fail(where, "must be at most " + std::to_string(max));
+    return true;
+  }
+
   bool fail(const std::string& where, std::string message) {
     add(where, std::move(message));
     return false;
@@ -222,7 +237,6 @@ void read_trajectory(const json& j, SequenceRequest& resolved, Reader& reader) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = pointer_append(base + "/phases", i);
       if (!reader.number(list[i], where, phases[i])) return;  // the first bad phase is enough
-      if (phases[i] < 0.0 || phases[i] > 1.0) return reader.add(where, "must be a phase in [0, 1]");
     }
     o.trajectory_phases = std::move(phases);
   } else {
@@ -269,12 +283,7 @@ void read_options(const json& j, SequenceRequest& resolved, Reader& reader) {
     std::uint64_t u = 0;
     double d = 0;
     if (key == "k_sigma") {
-      if (reader.number(v, where, d)) {
-        if (d <= 0)
-          reader.add(where, "must be a number > 0");
-        else
-          o.k_sigma = d;
-      }
+      if (reader.number(v, where, d)) o.k_sigma = d;
     } else if (key == "metric") {
       if (v == "per_dimension")
         o.metric = primitives::Metric::per_dimension;
@@ -283,21 +292,22 @@ void read_options(const json& j, SequenceRequest& resolved, Reader& reader) {
       else
         reader.add(where, "must be \"per_dimension\" or \"mahalanobis\"");
     } else if (key == "max_depth") {
-      if (reader.integer(v, where, 1, limits::kMaxSequenceDepth, u))
-        o.max_depth = static_cast<std::uint32_t>(u);
+      if (reader.count(v, where, limits::kMaxSequenceDepth, u)) o.max_depth = static_cast<std::uint32_t>(u);
     } else if (key == "max_evaluations") {
-      if (reader.integer(v, where, 1, limits::kMaxEvaluations, u)) o.max_evaluations = u;
+      if (reader.count(v, where, limits::kMaxEvaluations, u)) o.max_evaluations = u;
     } else if (key == "deadline_ms") {
       if (reader.number(v, where, d)) {
-        if (d <= 0 || d > limits::kMaxDeadlineMs)
-          reader.add(where, "must be a number of milliseconds in (0, " +
-                                std::to_string(static_cast<long long>(limits::kMaxDeadlineMs)) + "]");
+        if (d > limits::kMaxDeadlineMs)
+          reader.add(where, "must be a number of milliseconds of at most " +
+                                std::to_string(static_cast<long long>(limits::kMaxDeadlineMs)));
         else
           o.deadline_ms = d;
       }
     } else if (key == "trajectory_samples") {
-      if (reader.integer(v, where, 0, evaluation::limits::kMaxTrajectoryPhases, u))
-        o.trajectory_samples = static_cast<int>(u);
+      // Past the limit stays past it, for check_options to refuse.
+      if (reader.count(v, where, std::numeric_limits<std::uint64_t>::max(), u))
+        o.trajectory_samples =
+            static_cast<int>(std::min<std::uint64_t>(u, evaluation::limits::kMaxTrajectoryPhases + 1));
     } else if (key == "trajectory") {
       read_trajectory(v, resolved, reader);
     } else if (key == "condition_on_transition") {
@@ -316,6 +326,8 @@ void read_options(const json& j, SequenceRequest& resolved, Reader& reader) {
                  "trajectory_samples, trajectory, condition_on_transition, report_elapsed)");
     }
   }
+  // Their ranges are the engine's; a value that did not read kept its valid default.
+  for (auto& p : evaluation::check_options(o)) reader.add(p.where, std::move(p.message));
 }
 
 void check_members(const json& body, Reader& reader) {

@@ -103,6 +103,29 @@ std::vector<grammar::SymbolId> reachable_terminals(const grammar::Grammar& gramm
 
 }  // namespace
 
+std::vector<Problem> check_options(const Options& o) {
+  std::vector<Problem> problems;
+  if (!(std::isfinite(o.k_sigma) && o.k_sigma > 0.0))
+    problems.push_back({"/options/k_sigma", "must be a number > 0"});
+  if (o.max_depth < 1) problems.push_back({"/options/max_depth", "must be at least 1"});
+  if (o.max_evaluations < 1) problems.push_back({"/options/max_evaluations", "must be at least 1"});
+  if (!(std::isfinite(o.deadline_ms) && o.deadline_ms > 0.0))
+    problems.push_back({"/options/deadline_ms", "must be a number of milliseconds > 0"});
+  if (o.trajectory_samples < 0 ||
+      static_cast<std::size_t>(o.trajectory_samples) > limits::kMaxTrajectoryPhases)
+    problems.push_back({"/options/trajectory_samples",
+                        "must be between 0 and " + std::to_string(limits::kMaxTrajectoryPhases)});
+  if (o.trajectory_phases.size() > limits::kMaxTrajectoryPhases)
+    problems.push_back({"/options/trajectory/phases",
+                        "more than " + std::to_string(limits::kMaxTrajectoryPhases) + " phases (limit)"});
+  for (std::size_t i = 0; i < o.trajectory_phases.size(); ++i)
+    if (!(o.trajectory_phases[i] >= 0.0 && o.trajectory_phases[i] <= 1.0)) {
+      problems.push_back({"/options/trajectory/phases/" + std::to_string(i), "must be a phase in [0, 1]"});
+      break;
+    }
+  return problems;
+}
+
 std::vector<Problem> check_request(const grammar::Grammar& grammar, const primitives::Library& library,
                                    const Request& request) {
   std::vector<Problem> problems;
@@ -150,25 +173,7 @@ std::vector<Problem> check_request(const grammar::Grammar& grammar, const primit
                                             "' targets, but the request has no '" + keyword +
                                             "' key (give \"" + keyword + "\": [] if there are none)"});
 
-  const Options& o = request.options;
-  if (!(std::isfinite(o.k_sigma) && o.k_sigma > 0.0))
-    problems.push_back({"/options/k_sigma", "must be a number > 0"});
-  if (o.max_depth < 1) problems.push_back({"/options/max_depth", "must be at least 1"});
-  if (o.max_evaluations < 1) problems.push_back({"/options/max_evaluations", "must be at least 1"});
-  if (!(std::isfinite(o.deadline_ms) && o.deadline_ms > 0.0))
-    problems.push_back({"/options/deadline_ms", "must be a number of milliseconds > 0"});
-  if (o.trajectory_samples < 0 ||
-      static_cast<std::size_t>(o.trajectory_samples) > limits::kMaxTrajectoryPhases)
-    problems.push_back({"/options/trajectory_samples",
-                        "must be between 0 and " + std::to_string(limits::kMaxTrajectoryPhases)});
-  if (o.trajectory_phases.size() > limits::kMaxTrajectoryPhases)
-    problems.push_back({"/options/trajectory/phases",
-                        "more than " + std::to_string(limits::kMaxTrajectoryPhases) + " phases (limit)"});
-  for (std::size_t i = 0; i < o.trajectory_phases.size(); ++i)
-    if (!(o.trajectory_phases[i] >= 0.0 && o.trajectory_phases[i] <= 1.0)) {
-      problems.push_back({"/options/trajectory/phases/" + std::to_string(i), "must be a phase in [0, 1]"});
-      break;
-    }
+  for (auto& p : check_options(request.options)) problems.push_back(std::move(p));
   // Whatever the mode: a request names one n and one k, and either is refused past the limit.
   if (request.n < 1 || request.n > limits::kMaxDraws)
     problems.push_back({"/n", "must be between 1 and " + std::to_string(limits::kMaxDraws)});

@@ -11,6 +11,12 @@
 
 namespace mpseq::evaluation {
 
+// Every problem of the search's and the answer's options (k_sigma, max_depth, max_evaluations,
+// deadline_ms, the trajectory's phases), at "/options/...": the only place their ranges are
+// checked. check_request includes them; a reader of a request checks what it read with it, so it
+// refuses the options before it resolves the grammar.
+std::vector<Problem> check_options(const Options& options);
+
 // Every problem of the request against this grammar and library, located by JSON pointer into the
 // request ("/targets/stone/0/point", "/options/k_sigma", "/start"): points with dimensions the
 // library lacks, keywords no target key could fill, bad options. Empty when it can be evaluated.

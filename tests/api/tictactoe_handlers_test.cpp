@@ -274,7 +274,9 @@ TEST(TicTacToeHandlers, FinishedImpossibleAndMalformedBoardsAre4xxWithTheReason)
     EXPECT_NE(p["errors"][0]["message"].get<std::string>().find(words), std::string::npos) << r.body;
   };
   option_problem({{"bogus", 1}}, "unknown option", "/options/bogus");
-  option_problem({{"trajectory_samples", -1}}, "at least 0", "/options/trajectory_samples");
+  option_problem({{"trajectory_samples", -1}}, "not be negative", "/options/trajectory_samples");
+  option_problem({{"trajectory_samples", 10001}}, "between 0 and 10000", "/options/trajectory_samples");
+  option_problem({{"max_depth", 0}}, "at least 1", "/options/max_depth");
   option_problem({{"k_sigma", 0}}, "> 0", "/options/k_sigma");
   api::Request truncated;
   truncated.body = "{\"board\": ";

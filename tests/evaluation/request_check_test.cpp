@@ -71,6 +71,11 @@ TEST(RequestCheck, OptionsOutOfRange) {
   EXPECT_TRUE(has_problem(problems, "/options/max_depth", "at least 1"));
   EXPECT_TRUE(has_problem(problems, "/options/trajectory_samples", "between 0"));
   EXPECT_TRUE(has_problem(problems, "/n", "between 1"));
+  // The options' problems are check_options' own, which a request's reader also calls.
+  const auto options = check_options(r.options);
+  EXPECT_EQ(options.size(), 4u);
+  for (const auto& p : options) EXPECT_TRUE(has_problem(problems, p.where, p.message)) << p.where;
+  EXPECT_TRUE(check_options(f.ok().options).empty());
 }
 
 TEST(RequestCheck, TrajectoryPhasesOutOfRange) {
