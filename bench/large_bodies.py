@@ -100,15 +100,21 @@ def line_breaks():
     return "\n" * (MAX_BODY - len(rule)) + rule
 
 
+def identity_rows(n):
+    """The rows of an n x n identity matrix, as JSON arrays."""
+    rows = []
+    for r in range(n):
+        row = ["0"] * n
+        row[r] = "1"
+        rows.append("[" + ",".join(row) + "]")
+    return rows
+
+
 def library_covariance(weights):
     """One ProMP with a weights x weights identity covariance (10 dims)."""
     dims = ",".join('"d%d"' % i for i in range(10))
     mean = ",".join("0" for _ in range(weights))
-    rows = []
-    for r in range(weights):
-        row = ["0"] * weights
-        row[r] = "1"
-        rows.append("[" + ",".join(row) + "]")
+    rows = identity_rows(weights)
     return ('{"name":"big","dims":[%s],"primitives":{"m":{"type":"promp","basis":{"n":%d},'
             '"mean":[%s],"cov":[%s]}}}' % (dims, weights // 10, mean, ",".join(rows)))
 
@@ -116,11 +122,7 @@ def library_covariance(weights):
 def library_many(n, weights):
     """n ProMPs of 2 dims with weights / 2 basis functions each, identity covariances."""
     mean = ",".join("0" for _ in range(weights))
-    rows = []
-    for r in range(weights):
-        row = ["0"] * weights
-        row[r] = "1"
-        rows.append("[" + ",".join(row) + "]")
+    rows = identity_rows(weights)
     body = ('{"type":"promp","basis":{"n":%d},"mean":[%s],"cov":[%s],"noise":0.001}'
             % (weights // 2, mean, ",".join(rows)))
     primitives = ",".join('"m%d":%s' % (i, body) for i in range(n))

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 namespace mpseq::server {
 namespace {
@@ -16,15 +17,22 @@ namespace {
 constexpr const char* kMarker = "MPSEQ_MALLOC_TUNED";  // set for the re-executed process: no loop
 constexpr std::string_view kMallocPrefix = "glibc.malloc.";
 
-// Whether the colon-separated `tunables` set `name` (e.g. "glibc.malloc.arena_max").
-bool sets(std::string_view tunables, std::string_view name) {
+// The items of a colon-separated GLIBC_TUNABLES value ("glibc.malloc.arena_max=2", ...).
+std::vector<std::string_view> tunable_items(std::string_view tunables) {
+  std::vector<std::string_view> items;
   while (!tunables.empty()) {
     const auto colon = tunables.find(':');
-    const auto item = tunables.substr(0, colon);
-    if (item.size() > name.size() && item.starts_with(name) && item[name.size()] == '=') return true;
+    items.push_back(tunables.substr(0, colon));
     if (colon == std::string_view::npos) break;
     tunables.remove_prefix(colon + 1);
   }
+  return items;
+}
+
+// Whether `tunables` set `name` (e.g. "glibc.malloc.arena_max").
+bool sets(std::string_view tunables, std::string_view name) {
+  for (const auto item : tunable_items(tunables))
+    if (item.size() > name.size() && item.starts_with(name) && item[name.size()] == '=') return true;
   return false;
 }
 
@@ -70,15 +78,10 @@ void tune_malloc(int argc, char** argv) {
 
 const char* malloc_tuning_in_effect() {
   static const std::string in_effect = [] {
-    std::string_view tunables = std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "";
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
     std::string malloc;
-    while (!tunables.empty()) {
-      const auto colon = tunables.find(':');
-      const auto item = tunables.substr(0, colon);
+    for (const auto item : tunable_items(tunables ? tunables : ""))
       if (item.starts_with(kMallocPrefix)) malloc += (malloc.empty() ? "" : ":") + std::string(item);
-      if (colon == std::string_view::npos) break;
-      tunables.remove_prefix(colon + 1);
-    }
     return malloc.empty() ? std::string("glibc default") : malloc;
   }();
   return in_effect.c_str();

@@ -62,6 +62,12 @@ struct SteeredWork {
     released = true;
     changed.notify_all();
   }
+  // Ready for the next job, once the last one ended.
+  void rearm() {
+    std::lock_guard lock(mutex);
+    released = false;
+    started = false;
+  }
   // Waits until the work runs on the pool (or a minute passed: a hang fails rather than blocks).
   bool wait_started() {
     std::unique_lock lock(mutex);
@@ -167,9 +173,7 @@ TEST_F(JobLifecycleTest, TheFirstAnswerOfAJobBehindABusyPoolSaysQueuedWithNothin
     gate.open();
     steered_.release();
     ASSERT_TRUE(ended(kind, submitted->id)->ended());
-    std::lock_guard lock(steered_.mutex);
-    steered_.released = false;
-    steered_.started = false;
+    steered_.rearm();
   }
 }
 
@@ -191,9 +195,7 @@ TEST_F(JobLifecycleTest, TheFirstAnswerOfAJobAnIdleThreadTookSaysRunning) {
     EXPECT_EQ(jobs_.find(kind, submitted->id)->status, "running");
     steered_.release();
     ASSERT_TRUE(ended(kind, submitted->id)->ended());
-    std::lock_guard lock(steered_.mutex);
-    steered_.released = false;
-    steered_.started = false;
+    steered_.rearm();
   }
 }
 
